@@ -1,0 +1,8 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/ahqp/*.cpp")
+add_executable(ahqp_cli ${_cli_sources})
+set_target_properties(ahqp_cli PROPERTIES OUTPUT_NAME ahqp RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+target_link_libraries(ahqp_cli PRIVATE ahqp::ahqp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(ahqp_cli PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+install(TARGETS ahqp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,11 @@
+# Each layer folder below adds itself; the order follows the layers, inner to outer.
+foreach(layer solver robot tasks controller sim io)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt")
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+foreach(extra apps install)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${extra}/CMakeLists.txt")
+    add_subdirectory(${extra})
+  endif()
+endforeach()
