@@ -1,0 +1,32 @@
+// What a solve of the hierarchy found, level by level.
+#pragma once
+
+#include <ahqp/solver/hlsp_status.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace ahqp::solver {
+
+/// Per-level report.
+struct LevelReport {
+  double violation = 0.0;  ///< ‖r_k(x)‖₂ at the returned x (hlsp-v1 definition)
+  int active_rows = 0;     ///< inequality and bound rows of this level active at the solution
+  int iterations = 0;      ///< active-set changes while this level was being solved
+  int rank = 0;            ///< directions of x this level fixed
+};
+
+/// Result of HlspSolver::solve. Sized at setup; a solve never allocates it again.
+struct HlspResult {
+  HlspStatus status = HlspStatus::kOptimal;
+  HlspError error = HlspError::kNone;  ///< why the input was invalid, when status is kInvalidInput
+  int invalid_level = -1;              ///< the level that failed validation, or -1
+  Eigen::VectorXd x;                   ///< the solution (n); never NaN
+  std::vector<LevelReport> levels;     ///< one per level used by the solve
+  int num_levels = 0;
+  int iterations = 0;                  ///< total over the levels
+  double solve_us = 0.0;               ///< wall time of the solve in microseconds
+};
+
+}  // namespace ahqp::solver
