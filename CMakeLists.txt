@@ -30,6 +30,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # off around the hot calls. The check costs nothing on a path that does not allocate.
 add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false positives inside its own AVX-512 intrinsics headers when Eigen uses them.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(AHQP_NATIVE)
   add_compile_options(-march=native)
 endif()
