@@ -53,9 +53,10 @@ bool has_flag(const std::string& status, const char* flag) {
 }
 
 void require_size(const Eigen::VectorXd& v, int n, const char* what) {
-  if (v.size() != n) throw std::invalid_argument(std::string("check_limits: ") + what + " has " +
-                                                 std::to_string(v.size()) + " entries, the log has " +
-                                                 std::to_string(n) + " joints");
+  if (v.size() != n)
+    throw std::invalid_argument(std::string("check_limits: ") + what + " has " +
+                                std::to_string(v.size()) + " entries, the log has " +
+                                std::to_string(n) + " joints");
 }
 
 }  // namespace

@@ -86,14 +86,16 @@ RunLog read_run_log(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw RunLogError(file.string() + ": cannot open (no such file or not readable)");
   std::string line;
-  if (!std::getline(in, line)) throw RunLogError(file.string() + ": line 1: empty file, expected a header");
+  if (!std::getline(in, line))
+    throw RunLogError(file.string() + ": line 1: empty file, expected a header");
   const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < header.size(); ++i) index[header[i]] = static_cast<int>(i);
 
   RunLog log;
   while (index.count("q_" + std::to_string(log.num_joints + 1))) ++log.num_joints;
-  if (log.num_joints == 0) throw RunLogError(file.string() + ": line 1: no q_1 column in the header");
+  if (log.num_joints == 0)
+    throw RunLogError(file.string() + ": line 1: no q_1 column in the header");
   std::vector<int> where;
   for (const std::string& name : run_log_columns(log.num_joints)) {
     auto it = index.find(name);

@@ -41,7 +41,7 @@ TEST(LimitChecker, VelocityBeyondTheLimitIsFoundWhereTheAnalyticPeakIs) {
     EXPECT_GT(std::sin(omega * log.samples[v.tick].t), 1.0 / 1.1 - 1e-9);
     worst = std::max(worst, v.excess);
   }
-  EXPECT_NEAR(worst, 0.1, 1e-6);  // the peak, 10 % beyond
+  EXPECT_NEAR(worst, 0.1, 1e-6);        // the peak, 10 % beyond
   EXPECT_GE(report.max_excess, worst);  // positions are exceeded too (2a > the ranges)
 }
 

@@ -31,11 +31,11 @@ struct LimitCheckSettings {
 
 struct LimitCheckReport {
   int ticks = 0;
-  int violation_count = 0;                  ///< all violations, also those not recorded
-  std::vector<LimitViolation> violations;   ///< the first max_reported violations
-  double max_excess = 0.0;                  ///< the largest relative excess (0 when none)
-  int tau_saturated_ticks = 0;              ///< ticks whose torque was clipped to τ_max
-  int rate_limited_ticks = 0;               ///< ticks whose torque change was clipped
+  int violation_count = 0;                     ///< all violations, also those not recorded
+  std::vector<LimitViolation> violations;      ///< the first max_reported violations
+  double max_excess = 0.0;                     ///< the largest relative excess (0 when none)
+  int tau_saturated_ticks = 0;                 ///< ticks whose torque was clipped to τ_max
+  int rate_limited_ticks = 0;                  ///< ticks whose torque change was clipped
   int measured_velocity_over_limit_ticks = 0;  ///< measured |q̇| > q̇_max: reported, not counted
 };
 

@@ -19,12 +19,13 @@ class RunLogError : public std::runtime_error {
 
 /// One control tick as logged. Poses are position (m, W) + unit quaternion (w, x, y, z).
 struct RunLogSample {
-  double t = 0.0;                  ///< s since the start of the run
-  std::string behaviour;           ///< "constrained" or "free"
-  Eigen::VectorXd q, dq;           ///< measured joint positions (rad) and velocities (rad/s)
-  Eigen::VectorXd q_d, dq_d;       ///< the controller's joint references
-  Eigen::VectorXd tau;             ///< commanded torque after saturation (N·m)
-  Eigen::Matrix<double, 7, 1> x_a = Eigen::Matrix<double, 7, 1>::Zero();  ///< x, y, z, qw, qx, qy, qz
+  double t = 0.0;             ///< s since the start of the run
+  std::string behaviour;      ///< "constrained" or "free"
+  Eigen::VectorXd q, dq;      ///< measured joint positions (rad) and velocities (rad/s)
+  Eigen::VectorXd q_d, dq_d;  ///< the controller's joint references
+  Eigen::VectorXd tau;        ///< commanded torque after saturation (N·m)
+  Eigen::Matrix<double, 7, 1> x_a =
+      Eigen::Matrix<double, 7, 1>::Zero();  ///< x, y, z, qw, qx, qy, qz
   Eigen::Matrix<double, 7, 1> x_d = Eigen::Matrix<double, 7, 1>::Zero();
   Eigen::Matrix<double, 6, 1> xdot_d = Eigen::Matrix<double, 6, 1>::Zero();  ///< linear, angular
   Eigen::Vector3d f_h = Eigen::Vector3d::Zero();  ///< force the person exerts on the robot (N, W)

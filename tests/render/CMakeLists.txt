@@ -1,0 +1,6 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(test_render snapshot_renderer_test.cpp)
+target_link_libraries(test_render PRIVATE ahqp::render GTest::gtest_main)
+target_compile_definitions(test_render PRIVATE AHQP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(test_render TEST_PREFIX render. PROPERTIES TIMEOUT 120)
