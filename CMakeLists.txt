@@ -32,7 +32,7 @@ add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false positives inside its own AVX-512 intrinsics headers when Eigen uses them.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-maybe-uninitialized)
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
 endif()
 if(AHQP_NATIVE)
   add_compile_options(-march=native)

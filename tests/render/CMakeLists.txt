@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(test_render snapshot_renderer_test.cpp)
+add_executable(test_render snapshot_renderer_test.cpp log_plots_test.cpp)
 target_link_libraries(test_render PRIVATE ahqp::render GTest::gtest_main)
+target_include_directories(test_render PRIVATE ${AHQP_SOURCE_DIR}/tests/analysis)
 target_compile_definitions(test_render PRIVATE AHQP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(test_render TEST_PREFIX render. PROPERTIES TIMEOUT 120)
