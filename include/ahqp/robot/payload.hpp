@@ -6,9 +6,23 @@
 namespace ahqp::robot {
 
 struct Payload {
-  double mass = 0.0;                                       ///< kg, >= 0
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< m, in the flange frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       ///< kg·m² about the COM, flange axes
+  double mass = 0.0;                                  ///< kg, >= 0
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< m, in the flange frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< kg·m² about the COM, flange axes
 };
+
+/// What is wrong with a payload, if anything.
+enum class PayloadError {
+  none,
+  not_finite,             ///< a NaN or infinite entry
+  negative_mass,          ///< mass < 0
+  inertia_not_symmetric,  ///< |I − Iᵀ| > 1e-12 (relative)
+  inertia_not_physical,   ///< I not positive semidefinite or violating the triangle inequality
+};
+
+const char* to_string(PayloadError error);
+
+/// Checks a payload; no allocation.
+PayloadError validate(const Payload& payload);
 
 }  // namespace ahqp::robot

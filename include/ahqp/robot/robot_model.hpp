@@ -54,6 +54,8 @@ class RobotModel {
   /// Id or -1 when unknown (never throws).
   int find_frame(std::string_view name) const;
   const std::string& frame_name(int frame) const;
+  /// Number of frames: the sites, then the bodies (frame ids 0 .. num_frames() - 1).
+  int num_frames() const;
   /// The tool-centre frame (site "tcp") and the flange frame (site/body "flange").
   int tool_frame() const;
   int flange_frame() const;
@@ -73,8 +75,10 @@ class RobotData {
   RobotData& operator=(RobotData&&) noexcept;
   ~RobotData();
 
-  /// Sets the payload at the flange; enters g, H, m from the next update. No allocation.
-  void set_payload(const Payload& payload);
+  /// Sets the payload at the flange (replacing the previous one); it enters g, H and m from the
+  /// next update(). A payload that fails validate() is refused (the previous one stays) and its
+  /// error returned. Real-time safe: no allocation, no throw.
+  PayloadError set_payload(const Payload& payload);
   const Payload& payload() const;
 
   RobotDataImpl& impl() { return *impl_; }
@@ -102,6 +106,7 @@ const Eigen::MatrixXd& mass_matrix(const RobotData& data);
 const Eigen::VectorXd& bias(const RobotData& data);
 /// τ = H(q) q̈ + m(q, q̇) at the last update (n). Never allocates.
 void inverse_dynamics(const RobotModel& model, const RobotData& data,
-                      const Eigen::Ref<const Eigen::VectorXd>& ddq, Eigen::Ref<Eigen::VectorXd> tau);
+                      const Eigen::Ref<const Eigen::VectorXd>& ddq,
+                      Eigen::Ref<Eigen::VectorXd> tau);
 
 }  // namespace ahqp::robot

@@ -1,0 +1,45 @@
+// Checks of a flange payload.
+#include <ahqp/robot/payload.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace ahqp::robot {
+
+const char* to_string(PayloadError error) {
+  switch (error) {
+    case PayloadError::none:
+      return "none";
+    case PayloadError::not_finite:
+      return "not_finite";
+    case PayloadError::negative_mass:
+      return "negative_mass";
+    case PayloadError::inertia_not_symmetric:
+      return "inertia_not_symmetric";
+    case PayloadError::inertia_not_physical:
+      return "inertia_not_physical";
+  }
+  return "unknown";
+}
+
+PayloadError validate(const Payload& payload) {
+  if (!std::isfinite(payload.mass) || !payload.com.allFinite() || !payload.inertia.allFinite()) {
+    return PayloadError::not_finite;
+  }
+  if (payload.mass < 0.0) return PayloadError::negative_mass;
+  const double scale = 1.0 + payload.inertia.cwiseAbs().maxCoeff();
+  if ((payload.inertia - payload.inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+    return PayloadError::inertia_not_symmetric;
+  }
+  // Principal moments must be >= 0 and satisfy the triangle inequality (a real mass distribution).
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(payload.inertia, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  const double tolerance = 1e-12 * scale;
+  if (moments.minCoeff() < -tolerance) return PayloadError::inertia_not_physical;
+  if (moments(0) + moments(1) < moments(2) - tolerance) return PayloadError::inertia_not_physical;
+  return PayloadError::none;
+}
+
+}  // namespace ahqp::robot

@@ -1,0 +1,191 @@
+// RobotModel: loads an MJCF/URDF file through MuJoCo and the limits file beside it.
+#include "robot_model_impl.hpp"
+
+#include <ahqp/robot/limits_file.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace ahqp::robot {
+namespace {
+
+std::string name_or_empty(const mjModel* m, int type, int id) {
+  const char* name = mj_id2name(m, type, id);
+  return name != nullptr ? std::string(name) : std::string();
+}
+
+MjModelPtr load_mujoco_model(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) {
+    throw ModelError(file.string() + ": model file not found");
+  }
+  std::array<char, 1024> error{};
+  MjModelPtr model(mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size()));
+  if (!model) throw ModelError(file.string() + ": MuJoCo could not load it: " + error.data());
+  if (error[0] != '\0') throw ModelError(file.string() + ": MuJoCo warning: " + error.data());
+  return model;
+}
+
+// The controlled joints: those the limits file names, else every hinge/slide joint in order.
+void select_joints(RobotModelImpl& impl, const LimitsFile& limits_file) {
+  const mjModel* m = impl.mj_model.get();
+  const std::string model_file = impl.file.string();
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_type[j] == mjJNT_FREE || m->jnt_type[j] == mjJNT_BALL) {
+      throw ModelError(model_file + ": joint '" + name_or_empty(m, mjOBJ_JOINT, j) +
+                       "' is a free or ball joint; only fixed-base arms of hinge/slide joints "
+                       "are supported");
+    }
+  }
+  if (!limits_file.joints.empty()) {
+    for (const std::string& name : limits_file.joints) {
+      const int id = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+      if (id < 0) {
+        throw ModelError(limits_file.file.string() + ": joint '" + name + "' is not in " +
+                         model_file);
+      }
+      impl.joint_ids.push_back(id);
+    }
+  } else {
+    for (int j = 0; j < m->njnt; ++j) impl.joint_ids.push_back(j);
+  }
+  const auto n = static_cast<Eigen::Index>(impl.joint_ids.size());
+  if (n != limits_file.limits.dq_max.size()) {
+    throw ModelError("joint count mismatch: " + model_file + " has " + std::to_string(n) +
+                     " hinge/slide joints, " + limits_file.file.string() + " has limits for " +
+                     std::to_string(limits_file.limits.dq_max.size()));
+  }
+  impl.limits = limits_file.limits;
+  impl.limits.q_min.resize(n);
+  impl.limits.q_max.resize(n);
+  impl.home.resize(n);
+  const int home_key = mj_name2id(m, mjOBJ_KEY, "home");
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int j = impl.joint_ids[static_cast<std::size_t>(i)];
+    impl.joint_names.push_back(name_or_empty(m, mjOBJ_JOINT, j));
+    impl.qpos_adr.push_back(m->jnt_qposadr[j]);
+    impl.dof_adr.push_back(m->jnt_dofadr[j]);
+    const bool limited = m->jnt_limited[j] != 0;
+    impl.limits.q_min(i) = limited ? m->jnt_range[2 * j] : -kInf;
+    impl.limits.q_max(i) = limited ? m->jnt_range[2 * j + 1] : kInf;
+    impl.home(i) = home_key >= 0 ? m->key_qpos[home_key * m->nq + m->jnt_qposadr[j]]
+                                 : std::clamp(0.0, impl.limits.q_min(i), impl.limits.q_max(i));
+  }
+}
+
+void collect_frames(RobotModelImpl& impl, const LimitsFile& limits_file) {
+  const mjModel* m = impl.mj_model.get();
+  for (int s = 0; s < m->nsite; ++s) impl.frame_names.push_back(name_or_empty(m, mjOBJ_SITE, s));
+  for (int b = 0; b < m->nbody; ++b) impl.frame_names.push_back(name_or_empty(m, mjOBJ_BODY, b));
+  const auto find = [&](const std::string& name) {
+    const auto it = std::find(impl.frame_names.begin(), impl.frame_names.end(), name);
+    return it == impl.frame_names.end() || name.empty()
+               ? -1
+               : static_cast<int>(it - impl.frame_names.begin());
+  };
+  // The last controlled joint's body stands in for a missing flange (e.g. a plain URDF).
+  const int last_body = m->jnt_bodyid[impl.joint_ids.back()];
+  impl.flange_frame = find(limits_file.flange_frame);
+  if (impl.flange_frame < 0) {
+    if (limits_file.flange_frame != "flange") {
+      throw ModelError(limits_file.file.string() + ": flange_frame '" + limits_file.flange_frame +
+                       "' is neither a site nor a body of " + impl.file.string());
+    }
+    impl.flange_frame = m->nsite + last_body;
+  }
+  impl.tool_frame = find(limits_file.tool_frame);
+  if (impl.tool_frame < 0) {
+    if (limits_file.tool_frame != "tcp") {
+      throw ModelError(limits_file.file.string() + ": tool_frame '" + limits_file.tool_frame +
+                       "' is neither a site nor a body of " + impl.file.string());
+    }
+    impl.tool_frame = impl.flange_frame;
+  }
+  impl.payload_body = impl.body_of(impl.flange_frame);
+  impl.X_BF.setIdentity();
+  if (impl.flange_frame < m->nsite) {
+    const int s = impl.flange_frame;
+    const Eigen::Quaterniond q(m->site_quat[4 * s], m->site_quat[4 * s + 1],
+                               m->site_quat[4 * s + 2], m->site_quat[4 * s + 3]);
+    impl.X_BF.linear() = q.normalized().toRotationMatrix();
+    impl.X_BF.translation() =
+        Eigen::Vector3d(m->site_pos[3 * s], m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]);
+  }
+}
+
+}  // namespace
+
+RobotModel RobotModel::load(const std::filesystem::path& model_file,
+                            const std::filesystem::path& limits_file) {
+  install_mujoco_handlers();
+  auto impl = std::make_unique<RobotModelImpl>();
+  impl->file = model_file;
+  impl->mj_model = load_mujoco_model(model_file);
+  const std::filesystem::path limits_path =
+      limits_file.empty() ? model_file.parent_path() / "limits.yaml" : limits_file;
+  const LimitsFile limits = read_limits_file(limits_path);
+  const mjModel* m = impl->mj_model.get();
+  impl->name =
+      m->nnames > 0 && m->names[0] != '\0' ? std::string(m->names) : model_file.stem().string();
+  select_joints(*impl, limits);
+  collect_frames(*impl, limits);
+  return RobotModel(std::move(impl));
+}
+
+RobotModel::RobotModel(std::unique_ptr<RobotModelImpl> impl) : impl_(std::move(impl)) {}
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+RobotModel::~RobotModel() = default;
+
+const std::string& RobotModel::name() const {
+  return impl_->name;
+}
+int RobotModel::num_joints() const {
+  return static_cast<int>(impl_->joint_ids.size());
+}
+const std::vector<std::string>& RobotModel::joint_names() const {
+  return impl_->joint_names;
+}
+const JointLimits& RobotModel::limits() const {
+  return impl_->limits;
+}
+const Eigen::VectorXd& RobotModel::home() const {
+  return impl_->home;
+}
+const std::filesystem::path& RobotModel::file() const {
+  return impl_->file;
+}
+
+int RobotModel::find_frame(std::string_view name) const {
+  if (name.empty()) return -1;
+  const auto& names = impl_->frame_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+int RobotModel::frame_id(std::string_view name) const {
+  const int id = find_frame(name);
+  if (id < 0) {
+    throw ModelError(impl_->file.string() + ": unknown frame '" + std::string(name) +
+                     "' (neither a site nor a body)");
+  }
+  return id;
+}
+
+const std::string& RobotModel::frame_name(int frame) const {
+  return impl_->frame_names.at(static_cast<std::size_t>(frame));
+}
+int RobotModel::num_frames() const {
+  return static_cast<int>(impl_->frame_names.size());
+}
+int RobotModel::tool_frame() const {
+  return impl_->tool_frame;
+}
+int RobotModel::flange_frame() const {
+  return impl_->flange_frame;
+}
+
+}  // namespace ahqp::robot
