@@ -17,6 +17,15 @@ std::string name_or_empty(const mjModel* m, int type, int id) {
   return name != nullptr ? std::string(name) : std::string();
 }
 
+// MuJoCo's messages span lines; errors here are one line.
+std::string one_line(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  for (char& c : text) {
+    if (c == '\n') c = ' ';
+  }
+  return text;
+}
+
 MjModelPtr load_mujoco_model(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) {
     throw ModelError(file.string() + ": model file not found");
