@@ -32,8 +32,10 @@ MjModelPtr load_mujoco_model(const std::filesystem::path& file) {
   }
   std::array<char, 1024> error{};
   MjModelPtr model(mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size()));
-  if (!model) throw ModelError(file.string() + ": MuJoCo could not load it: " + error.data());
-  if (error[0] != '\0') throw ModelError(file.string() + ": MuJoCo warning: " + error.data());
+  if (!model)
+    throw ModelError(file.string() + ": MuJoCo could not load it: " + one_line(error.data()));
+  if (error[0] != '\0')
+    throw ModelError(file.string() + ": MuJoCo warning: " + one_line(error.data()));
   return model;
 }
 

@@ -11,3 +11,15 @@ foreach(name kinematics dynamics errors realtime)
 endforeach()
 # The inverse-dynamics check steps MuJoCo's own forward dynamics.
 target_link_libraries(test_robot_dynamics PRIVATE mujoco::mujoco)
+
+# `ahqp model` is tested through the built binary.
+if(TARGET ahqp_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(test_robot_cli test_robot_cli.cpp)
+  target_link_libraries(test_robot_cli PRIVATE ahqp::robot GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_robot_cli PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}"
+    AHQP_CLI="$<TARGET_FILE:ahqp_cli>")
+  add_dependencies(test_robot_cli ahqp_cli)
+  gtest_discover_tests(test_robot_cli TEST_PREFIX robot.)
+endif()
