@@ -3,7 +3,7 @@ find_package(mujoco REQUIRED)
 include(GoogleTest)
 
 # One executable per concept; they read models/panda/ from the source tree.
-foreach(name kinematics dynamics errors realtime)
+foreach(name kinematics dynamics errors realtime urdf)
   add_executable(test_robot_${name} test_robot_${name}.cpp)
   target_link_libraries(test_robot_${name} PRIVATE ahqp::robot GTest::gtest_main)
   target_compile_definitions(test_robot_${name} PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
