@@ -3,14 +3,16 @@ find_package(mujoco REQUIRED)
 include(GoogleTest)
 
 # One executable per concept; they read models/panda/ from the source tree.
-foreach(name kinematics dynamics errors realtime urdf)
+foreach(name kinematics dynamics errors realtime urdf model_files)
   add_executable(test_robot_${name} test_robot_${name}.cpp)
   target_link_libraries(test_robot_${name} PRIVATE ahqp::robot GTest::gtest_main)
   target_compile_definitions(test_robot_${name} PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
   gtest_discover_tests(test_robot_${name} TEST_PREFIX robot.)
 endforeach()
-# The inverse-dynamics check steps MuJoCo's own forward dynamics.
+# The inverse-dynamics check steps MuJoCo's own forward dynamics; the model-file checks load the
+# files into MuJoCo directly.
 target_link_libraries(test_robot_dynamics PRIVATE mujoco::mujoco)
+target_link_libraries(test_robot_model_files PRIVATE mujoco::mujoco)
 
 # `ahqp model` is tested through the built binary.
 if(TARGET ahqp_cli)
