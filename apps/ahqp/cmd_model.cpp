@@ -19,22 +19,25 @@ namespace {
 
 struct ModelOptions {
   std::string file;
-  std::string q;
+  std::vector<std::string> q;  ///< "q1,...,qn" or n separate values (or a mix)
   std::string frame;
   std::string limits;
 };
 
-std::vector<double> parse_list(const std::string& text) {
+std::vector<double> parse_list(const std::vector<std::string>& tokens) {
   std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    const double value = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(value)) {
-      throw std::runtime_error("--q: '" + item + "' is not a finite number");
+  for (const std::string& token : tokens) {
+    std::stringstream stream(token);
+    std::string item;
+    while (std::getline(stream, item, ',')) {
+      char* end = nullptr;
+      const double value = std::strtod(item.c_str(), &end);
+      while (end != nullptr && *end == ' ') ++end;
+      if (end == item.c_str() || *end != '\0' || !std::isfinite(value)) {
+        throw std::runtime_error("--q: '" + item + "' is not a finite number");
+      }
+      values.push_back(value);
     }
-    values.push_back(value);
   }
   return values;
 }
@@ -90,7 +93,8 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
   CLI::App* command = root.add_subcommand(
       "model", "Print a robot model's joints and a frame's pose, Jacobian and gravity torques");
   command->add_option("FILE", options->file, "Model file (MJCF .xml or .urdf)")->required();
-  command->add_option("--q", options->q, "Configuration q1,...,qn in rad (default: home)");
+  command->add_option("--q", options->q, "Configuration q1,...,qn in rad (default: home)")
+      ->expected(1, CLI::detail::expected_max_vector_size);
   command->add_option("--frame", options->frame, "Frame: site or body name (default: tool frame)");
   command->add_option("--limits", options->limits,
                       "Limits file (default: limits.yaml beside FILE)");

@@ -13,7 +13,10 @@ namespace {
 std::string where(const std::filesystem::path& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   std::string text = file.string();
-  if (mark.line >= 0) text += ":" + std::to_string(mark.line + 1);
+  if (mark.line >= 0) {
+    text += ':';
+    text += std::to_string(mark.line + 1);
+  }
   return text;
 }
 

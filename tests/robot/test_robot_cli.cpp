@@ -38,10 +38,10 @@ CommandRun run_ahqp(const std::string& arguments) {
   return run;
 }
 
-std::string join(const Eigen::VectorXd& q) {
+std::string join(const Eigen::VectorXd& q, const char* separator) {
   std::ostringstream text;
   text.precision(17);
-  for (int i = 0; i < q.size(); ++i) text << (i ? "," : "") << q(i);
+  for (int i = 0; i < q.size(); ++i) text << (i ? separator : "") << q(i);
   return text.str();
 }
 
@@ -52,8 +52,8 @@ TEST(AhqpModelCommand, OutputMatchesTheLibraryAndTheDhReference) {
   for (int sample = 0; sample < 5; ++sample) {
     const Eigen::VectorXd q = ref::random_configuration(rng);
     const char* frame = sample % 2 == 0 ? "tcp" : "link5";
-    const CommandRun run =
-        run_ahqp("model " + ref::kPandaFile + " --q " + join(q) + " --frame " + frame);
+    const CommandRun run = run_ahqp("model " + ref::kPandaFile + " --q " +
+                                    join(q, sample % 2 == 0 ? "," : " ") + " --frame " + frame);
     ASSERT_EQ(run.exit_status, 0) << run.output;
     const nlohmann::json out = nlohmann::json::parse(run.output);
 
