@@ -1,5 +1,6 @@
-// The per-tick functions never allocate: Eigen's malloc check is off and a global operator-new
-// hook counts every allocation around the calls.
+// The per-tick functions never allocate: Eigen's malloc check is off, a global operator-new hook
+// counts every C++ allocation around the calls, and (glibc) a malloc/calloc/realloc wrapper counts
+// the C allocations, so MuJoCo's C code is covered too.
 #include "panda_reference.hpp"
 
 #include <ahqp/robot/robot_model.hpp>
@@ -12,7 +13,33 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_c_allocations{0};
 }  // namespace
+
+// glibc's real allocator entry points; the wrappers below count and forward.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
+  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+}
 
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
@@ -78,7 +105,7 @@ TEST(RobotRealtime, TickFunctionsDoNotAllocate) {
   const int tool = model.tool_frame(), link4 = model.frame_id("link4");
   double checksum = 0.0;
 
-  const long before = g_allocations.load();
+  const long before = g_allocations.load(), c_before = g_c_allocations.load();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int tick = 0; tick < 100; ++tick) {
     q(0) = 0.001 * tick;
@@ -93,15 +120,17 @@ TEST(RobotRealtime, TickFunctionsDoNotAllocate) {
                 J(0, 0) + J_point(1, 1);
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  const long after = g_allocations.load();
+  const long after = g_allocations.load(), c_after = g_c_allocations.load();
 
   EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(c_after - c_before, 0);
   EXPECT_TRUE(std::isfinite(checksum));
-  // The hook sees allocations at all (so a zero above is meaningful).
-  const long probe = g_allocations.load();
-  auto* p = new Eigen::VectorXd(n);
-  delete p;
+  // The hooks see allocations at all (so the zeros above are meaningful): a new RobotData
+  // allocates through operator new (Eigen, the impl) and through malloc (MuJoCo's mjData).
+  const long probe = g_allocations.load(), c_probe = g_c_allocations.load();
+  { const RobotData another(model); }
   EXPECT_GT(g_allocations.load(), probe);
+  EXPECT_GT(g_c_allocations.load(), c_probe);
 }
 
 }  // namespace
