@@ -1,0 +1,103 @@
+#include <ahqp/sim/human_hand.hpp>
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace ahqp::sim {
+namespace {
+
+HumanHandSettings pull_up_settings() {
+  HumanHandSettings s;
+  s.waypoints = {{1.0, Eigen::Vector3d::Zero()}, {2.0, Eigen::Vector3d(0, 0, 0.08)}};
+  s.relative_to_grasp = true;
+  s.stiffness = 400.0;
+  s.damping = 25.0;
+  s.grasp_time = 0.5;
+  s.release_time = 3.0;
+  s.force_limit = 1000.0;
+  return s;
+}
+
+TEST(HumanHand, SpringDamperLawInsideTheGrasp) {
+  HumanHand hand(pull_up_settings());
+  const Eigen::Vector3d p0(0.4, 0.1, 0.3);
+  // At the grasp the path is latched to the robot point: no force at rest.
+  EXPECT_LT(hand.force(0.5, p0, Eigen::Vector3d::Zero()).norm(), 1e-12);
+  // Mid-path (t = 1.5: the minimum-jerk blend is at half, moving at 1.875 × 0.08 m/s).
+  const Eigen::Vector3d p(0.41, 0.1, 0.31), v(0.0, 0.02, -0.01);
+  const Eigen::Vector3d p_h = p0 + Eigen::Vector3d(0, 0, 0.04);
+  const Eigen::Vector3d v_h(0, 0, 1.875 * 0.08);
+  const Eigen::Vector3d expected = 400.0 * (p_h - p) - 25.0 * (v - v_h);
+  EXPECT_LT((hand.force(1.5, p, v) - expected).norm(), 1e-9);
+  EXPECT_LT((hand.hand_position(1.5) - p_h).norm(), 1e-12);
+}
+
+TEST(HumanHand, NoForceOutsideTheGrasp) {
+  HumanHand hand(pull_up_settings());
+  const Eigen::Vector3d p(0.4, 0, 0.3), v(0.1, 0, 0);
+  EXPECT_EQ(hand.force(0.49, p, v), Eigen::Vector3d::Zero());
+  hand.force(0.5, p, v);
+  EXPECT_NE(hand.force(2.9, p, v), Eigen::Vector3d::Zero());
+  EXPECT_EQ(hand.force(3.0, p, v), Eigen::Vector3d::Zero());
+  EXPECT_FALSE(hand.grasping(3.5));
+}
+
+TEST(HumanHand, ForceNormSaturatesAtTheLimitKeepingItsDirection) {
+  HumanHandSettings s = pull_up_settings();
+  s.relative_to_grasp = false;
+  s.waypoints = {{0.0, Eigen::Vector3d(0.5, 0.0, 0.5)}};
+  s.force_limit = 30.0;
+  HumanHand hand(s);
+  const Eigen::Vector3d p(0.5, 0.3, 0.1);  // 0.5 m away: the spring alone would pull 200 N
+  const Eigen::Vector3d raw = 400.0 * (Eigen::Vector3d(0.5, 0, 0.5) - p);
+  const Eigen::Vector3d f = hand.force(1.0, p, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(f.norm(), 30.0, 1e-9);
+  EXPECT_NEAR(f.normalized().dot(raw.normalized()), 1.0, 1e-12);
+  // Below the limit the law is not scaled.
+  const Eigen::Vector3d near(0.5, 0.01, 0.5);
+  EXPECT_LT((hand.force(1.0, near, Eigen::Vector3d::Zero()) -
+             400.0 * (Eigen::Vector3d(0.5, 0, 0.5) - near))
+                .norm(),
+            1e-12);
+}
+
+TEST(HumanHand, LinearInterpolationHasConstantVelocityAndSmoothStopsAtWaypoints) {
+  HumanHandSettings s = pull_up_settings();
+  s.relative_to_grasp = false;
+  s.interpolation = HandInterpolation::kLinear;
+  HumanHand linear(s);
+  EXPECT_NEAR(linear.hand_position(1.25).z(), 0.02, 1e-12);
+  EXPECT_NEAR(linear.hand_velocity(1.9).z(), 0.08, 1e-12);
+  s.interpolation = HandInterpolation::kSmooth;
+  HumanHand smooth(s);
+  EXPECT_NEAR(smooth.hand_velocity(1.0 + 1e-9).z(), 0.0, 1e-9);
+  EXPECT_NEAR(smooth.hand_velocity(2.0 - 1e-9).z(), 0.0, 1e-9);
+  // The velocity is the time derivative of the position (central difference).
+  const double h = 1e-6;
+  for (double t : {1.1, 1.37, 1.8}) {
+    const double fd = (smooth.hand_position(t + h).z() - smooth.hand_position(t - h).z()) / (2 * h);
+    EXPECT_NEAR(smooth.hand_velocity(t).z(), fd, 1e-7);
+  }
+  EXPECT_NEAR(smooth.hand_position(5.0).z(), 0.08, 1e-15);
+}
+
+TEST(HumanHand, InvalidSettingsNameTheField) {
+  HumanHandSettings s = pull_up_settings();
+  s.waypoints[1].t = 0.5;
+  try {
+    HumanHand hand(s);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoints[1].t"), std::string::npos) << e.what();
+  }
+  s = pull_up_settings();
+  s.stiffness = -1.0;
+  EXPECT_NE(s.validate().find("stiffness"), std::string::npos);
+  s = pull_up_settings();
+  s.release_time = 0.1;
+  EXPECT_NE(s.validate().find("release_time"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ahqp::sim
