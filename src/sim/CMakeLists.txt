@@ -1,12 +1,5 @@
 find_package(mujoco REQUIRED)
 
-# The robot layer's target carries the robot headers' dependencies; the plant uses only its
-# MuJoCo-free headers (payload, robot interface), so it also builds before that target exists.
-set(_sim_public_deps Eigen3::Eigen)
-if(TARGET ahqp::robot)
-  list(APPEND _sim_public_deps ahqp::robot)
-endif()
-
 ahqp_add_library(sim
   SOURCES
     plant_status.cpp
@@ -18,5 +11,5 @@ ahqp_add_library(sim
     mujoco_error_handlers.cpp
     model_perturbation.cpp
     mujoco_plant.cpp
-  PUBLIC_DEPS ${_sim_public_deps}
+  PUBLIC_DEPS ahqp::robot Eigen3::Eigen
   PRIVATE_DEPS mujoco::mujoco)

@@ -30,8 +30,9 @@ void on_warning(const char* text) {
 void install_mujoco_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mju_user_error = on_error;
-    mju_user_warning = on_warning;
+    // The robot layer installs its own (throwing) handlers when it loads first; keep them.
+    if (mju_user_error == nullptr) mju_user_error = on_error;
+    if (mju_user_warning == nullptr) mju_user_warning = on_warning;
   });
 }
 

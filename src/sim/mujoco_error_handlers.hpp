@@ -8,9 +8,9 @@ namespace ahqp::sim::detail {
 /// Thrown by the installed error handler (carries no allocation: the text is in last_message()).
 struct MujocoAbort {};
 
-/// Installs the handlers once per process: an error records its text and throws MujocoAbort, a
-/// warning records its text and returns. (Another layer may install its own handlers later; the
-/// plant catches whatever they throw.)
+/// Installs the handlers once per process unless another layer (the robot model) has installed
+/// its own: an error records its text and throws MujocoAbort, a warning records its text and
+/// returns. The plant catches whatever an installed handler throws.
 void install_mujoco_handlers();
 
 /// The text of the last error or warning seen on this thread ("" when none).

@@ -112,6 +112,9 @@ void MujocoPlant::Impl::load() {
   char error[1024] = "";
   try {
     m = mj_loadXML(name.c_str(), vfs.get(), error, sizeof(error));
+  } catch (const std::exception& e) {
+    std::strncpy(error, e.what(), sizeof(error) - 1);
+    m = nullptr;
   } catch (...) {
     std::strncpy(error, detail::last_mujoco_message().data(), sizeof(error) - 1);
     m = nullptr;
@@ -356,7 +359,7 @@ PlantError MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   mju_copy(s.d->qpos, s.initial_qpos.data(), s.m->nq);
   mju_copy(s.d->qvel, s.initial_qvel.data(), s.m->nv);
   for (const Grasp& g : s.grasps) s.m->eq_active[g.equality] = 0;
-  s.loads.clear();
+  clear_point_forces();
   s.tau.setZero();
   s.status = PlantStatus::kOk;
   s.warning = -1;

@@ -28,15 +28,9 @@ std::string PlantSettings::validate() const {
     out << "PlantSettings.noise.q_stddev: " << noise.q_stddev << ", expected finite >= 0";
   } else if (!(noise.dq_stddev >= 0.0) || !std::isfinite(noise.dq_stddev)) {
     out << "PlantSettings.noise.dq_stddev: " << noise.dq_stddev << ", expected finite >= 0";
-  } else if (!(perturbation.payload.mass >= 0.0) || !std::isfinite(perturbation.payload.mass)) {
-    out << "PlantSettings.perturbation.payload.mass: " << perturbation.payload.mass
-        << ", expected finite >= 0 kg";
-  } else if (!perturbation.payload.com.allFinite() || !perturbation.payload.inertia.allFinite()) {
-    out << "PlantSettings.perturbation.payload: non-finite com or inertia";
-  } else if ((perturbation.payload.inertia - perturbation.payload.inertia.transpose())
-                 .cwiseAbs()
-                 .maxCoeff() > 1e-12) {
-    out << "PlantSettings.perturbation.payload.inertia: not symmetric";
+  } else if (const robot::PayloadError e = robot::validate(perturbation.payload);
+             e != robot::PayloadError::none) {
+    out << "PlantSettings.perturbation.payload: " << robot::to_string(e);
   } else if (!all_finite(perturbation.link_mass_scale)) {
     out << "PlantSettings.perturbation.link_mass_scale: non-finite entry";
   } else if (!(perturbation.link_mass_random_fraction >= 0.0 &&

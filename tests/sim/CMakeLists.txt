@@ -20,10 +20,8 @@ target_link_libraries(test_sim_plant_realtime PRIVATE ahqp::sim mujoco::mujoco G
 target_compile_definitions(test_sim_plant_realtime PRIVATE ${_sim_test_definitions})
 gtest_discover_tests(test_sim_plant_realtime)
 
-# Closed-loop tests against the controller's own robot model (the robot layer's target).
-if(TARGET ahqp::robot)
-  add_executable(test_sim_plant_control test_plant_control.cpp)
-  target_link_libraries(test_sim_plant_control PRIVATE ahqp::sim ahqp::robot GTest::gtest_main)
-  target_compile_definitions(test_sim_plant_control PRIVATE ${_sim_test_definitions})
-  gtest_discover_tests(test_sim_plant_control)
-endif()
+# Closed-loop tests against the controller's own robot model (a separate RobotModel/RobotData).
+add_executable(test_sim_plant_control test_plant_control.cpp)
+target_link_libraries(test_sim_plant_control PRIVATE ahqp::sim ahqp::robot GTest::gtest_main)
+target_compile_definitions(test_sim_plant_control PRIVATE ${_sim_test_definitions})
+gtest_discover_tests(test_sim_plant_control)

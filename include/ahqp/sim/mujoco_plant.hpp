@@ -57,7 +57,8 @@ class MujocoPlant final : public robot::RobotInterface {
 
   // --- stepping ---------------------------------------------------------------------------
   /// Puts the plant at time 0 with the arm at (q, dq) (n each) and every other joint at the
-  /// scene's initial state; clears the fault latch, the torque, all point forces and grasps.
+  /// scene's initial state; clears the fault latch, the torque, the point forces (the points
+  /// stay) and the grasps; restarts the noise sequence from its seed.
   PlantError reset(const Eigen::Ref<const Eigen::VectorXd>& q,
                    const Eigen::Ref<const Eigen::VectorXd>& dq);
   /// Sets the arm's true state only (time, objects and grasps unchanged).

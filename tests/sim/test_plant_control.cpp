@@ -1,0 +1,120 @@
+// The plant in closed loop with laws computed from the controller's own robot model (a separate
+// RobotModel/RobotData loaded from models/panda/panda.xml): nothing here reads the plant's MuJoCo
+// data, only the measured state, as a real controller would.
+#include "plant_test_support.hpp"
+
+#include <ahqp/robot/robot_model.hpp>
+#include <ahqp/sim/mujoco_plant.hpp>
+
+#include <gtest/gtest.h>
+
+#include <iomanip>
+#include <sstream>
+#include <string>
+
+namespace ahqp::sim {
+namespace {
+
+using test::ready_pose;
+
+// Figures go to the test report (--gtest_output=xml), not to stdout.
+std::string scientific(double value) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(3) << value;
+  return out.str();
+}
+using test::scene_settings;
+
+class PlantControl : public ::testing::Test {
+ protected:
+  PlantControl()
+      : model_(robot::RobotModel::load(std::string(AHQP_SOURCE_DIR) + "/models/panda/panda.xml")),
+        data_(model_),
+        plant_(scene_settings("panda_table.xml")) {
+    state_.resize(7);
+    K_ << 600, 600, 600, 600, 250, 150, 50;  // libfranka examples/joint_impedance_control.cpp
+    D_ << 50, 50, 50, 50, 30, 25, 15;
+  }
+
+  // τ = K (q0 − q) − D q̇ + g(q) (K = D = 0: pure gravity compensation), one tick.
+  void tick(const Eigen::VectorXd& q0, bool impedance) {
+    plant_.read_state(state_);
+    robot::update(model_, data_, state_.q, state_.dq);
+    tau_ = robot::gravity(data_);
+    if (impedance) {
+      tau_ += K_.cwiseProduct(q0 - state_.q) - D_.cwiseProduct(state_.dq);
+    }
+    ASSERT_EQ(plant_.write_torque(state_.t, tau_), robot::RobotInterfaceStatus::kOk);
+  }
+
+  robot::RobotModel model_;
+  robot::RobotData data_;
+  MujocoPlant plant_;
+  robot::RobotState state_;
+  Eigen::VectorXd tau_;
+  Eigen::Matrix<double, 7, 1> K_, D_;
+};
+
+TEST_F(PlantControl, JointOrderOfPlantAndModelAgree) {
+  EXPECT_EQ(plant_.joint_names(), model_.joint_names());
+}
+
+TEST_F(PlantControl, GravityCompensationFromTheModelHoldsTheReadyPoseFor10s) {
+  const Eigen::VectorXd q0 = ready_pose();
+  ASSERT_EQ(plant_.reset(q0, Eigen::VectorXd::Zero(7)), PlantError::kNone);
+  double max_drift = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    tick(q0, false);
+    max_drift = std::max(max_drift, (plant_.true_q() - q0).cwiseAbs().maxCoeff());
+  }
+  EXPECT_NEAR(plant_.time(), 10.0, 1e-9);
+  EXPECT_LE(max_drift, 1e-6);
+  RecordProperty("max_drift_rad", scientific(max_drift));
+}
+
+// Without the compensation the arm falls: the test above is not passing by accident.
+TEST_F(PlantControl, WithoutCompensationTheArmFalls) {
+  ASSERT_EQ(plant_.reset(ready_pose(), Eigen::VectorXd::Zero(7)), PlantError::kNone);
+  for (int k = 0; k < 200; ++k) plant_.write_torque(plant_.time(), Eigen::VectorXd::Zero(7));
+  EXPECT_GT((plant_.true_q() - ready_pose()).cwiseAbs().maxCoeff(), 1e-2);
+}
+
+// A constant 20 N push at the tool point under the joint-impedance law deflects it by
+// Δx = J K⁻¹ Jᵀ F (J: linear rows of the tool Jacobian at q0, from the model); it returns when
+// released. Joint armature and damping do not enter the static equilibrium.
+TEST_F(PlantControl, TwentyNewtonPushDeflectsTheToolAsTheJointStiffnessPredicts) {
+  const Eigen::VectorXd q0 = ready_pose();
+  robot::update(model_, data_, q0, Eigen::VectorXd::Zero(7));
+  Eigen::MatrixXd J(6, 7);
+  robot::frame_jacobian(model_, data_, model_.tool_frame(), J);
+  const Eigen::MatrixXd Jv = J.topRows(3);
+  const Eigen::Matrix<double, 7, 7> K_inv = K_.cwiseInverse().asDiagonal();
+  const int tcp = plant_.add_point_load("tcp");
+  int axis = 0;
+
+  for (const Eigen::Vector3d& F :
+       {Eigen::Vector3d(20, 0, 0), Eigen::Vector3d(0, 20, 0), Eigen::Vector3d(0, 0, -20)}) {
+    ASSERT_EQ(plant_.reset(q0, Eigen::VectorXd::Zero(7)), PlantError::kNone);
+    const int point = tcp;  // reset() keeps the points, clears their forces
+    const Eigen::Vector3d x0 = plant_.point_position(point);
+    ASSERT_LT((x0 - robot::frame_pose(model_, data_, model_.tool_frame()).translation()).norm(),
+              1e-9);
+    plant_.set_point_force(point, F);
+    for (int k = 0; k < 3000; ++k) tick(q0, true);
+    const Eigen::Vector3d dx = plant_.point_position(point) - x0;
+    const Eigen::Vector3d predicted = Jv * K_inv * Jv.transpose() * F;
+    EXPECT_LT((dx - predicted).norm(), 0.05 * predicted.norm())
+        << "F = " << F.transpose() << ": dx = " << dx.transpose()
+        << ", predicted = " << predicted.transpose();
+    EXPECT_LT(plant_.point_velocity(point).norm(), 1e-5);  // settled
+    RecordProperty("relative_error_" + std::to_string(axis++),
+                   scientific((dx - predicted).norm() / predicted.norm()));
+
+    plant_.clear_point_forces();
+    for (int k = 0; k < 3000; ++k) tick(q0, true);
+    EXPECT_LT((plant_.point_position(point) - x0).norm(), 1e-3 * predicted.norm());
+  }
+}
+
+}  // namespace
+}  // namespace ahqp::sim
