@@ -26,8 +26,8 @@
 
   <worldbody>
     <light name="top" pos="0.5 0 2.0" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" pos="0 0 -0.75" size="3 3 0.1" rgba="0.6 0.6 0.6 1"/>
-    <geom name="table" type="box" pos="0.35 0 -0.02" size="0.6 0.45 0.02" rgba="0.55 0.42 0.3 1"
+    <!-- the table top z = 0: a plane for collisions (see panda_table.xml), drawn 1.2 x 0.9 m -->
+    <geom name="table" type="plane" pos="0.35 0 0" size="0.6 0.45 0.02" rgba="0.55 0.42 0.3 1"
           friction="0.5 0.005 0.0001"/>
 
     <body name="container" pos="0.55 0 0">

@@ -1,6 +1,6 @@
 <!--
   Panda standing on a table. The robot base (link0) is the world origin W and stands on the table
-  top (z = 0); the floor is at z = -0.75 m. Objects here use the default contype/conaffinity 1, so the arm
+  top (z = 0). Objects here use the default contype/conaffinity 1, so the arm
   (contype 2/4, conaffinity 1; see models/panda/panda.xml) collides with them, not with itself.
   The plant composes <include> itself (see docs/simulation.md: the robot file's keyframe has the
   robot's nq and is dropped), so this file is for ahqp::sim::MujocoPlant, not for MuJoCo's loader.
@@ -10,9 +10,10 @@
 
   <worldbody>
     <light name="top" pos="0.5 0 2.0" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" pos="0 0 -0.75" size="3 3 0.1" rgba="0.6 0.6 0.6 1"/>
-    <!-- table top 1.2 x 0.9 x 0.04 m, upper surface at z = 0 (the robot base plane) -->
-    <geom name="table" type="box" pos="0.35 0 -0.02" size="0.6 0.45 0.02" rgba="0.55 0.42 0.3 1"
+    <!-- The table top, z = 0 (the robot base plane), drawn 1.2 x 0.9 m. For collisions it is a
+         plane (a half-space): plane-capsule tests are cheap, whereas a box top cost about 5 us per
+         step of box-capsule tests against the arm's geoms. Nothing falls off its edge. -->
+    <geom name="table" type="plane" pos="0.35 0 0" size="0.6 0.45 0.02" rgba="0.55 0.42 0.3 1"
           friction="0.5 0.005 0.0001"/>
   </worldbody>
 
