@@ -13,7 +13,7 @@
   not by finger contacts (the fingers are fixed in models/panda/panda.xml).
 -->
 <mujoco model="panda_box_filling">
-  <include file="../panda/panda.xml"/>
+  <include file="../panda/panda_robot.xml"/>
 
   <default>
     <default class="item">

@@ -2,11 +2,11 @@
   Panda standing on a table. The robot base (link0) is the world origin W and stands on the table
   top (z = 0). Objects here use the default contype/conaffinity 1, so the arm
   (contype 2/4, conaffinity 1; see models/panda/panda.xml) collides with them, not with itself.
-  The plant composes <include> itself (see docs/simulation.md: the robot file's keyframe has the
-  robot's nq and is dropped), so this file is for ahqp::sim::MujocoPlant, not for MuJoCo's loader.
+  It includes the robot without a keyframe (panda_robot.xml) and gives its own; MuJoCo's loader
+  reads it directly.
 -->
 <mujoco model="panda_table">
-  <include file="../panda/panda.xml"/>
+  <include file="../panda/panda_robot.xml"/>
 
   <worldbody>
     <light name="top" pos="0.5 0 2.0" dir="0 0 -1" directional="true"/>

@@ -7,7 +7,6 @@ ahqp_add_library(sim
     gaz_friction.cpp
     force_impulse.cpp
     human_hand.cpp
-    scene_composer.cpp
     mujoco_error_handlers.cpp
     model_perturbation.cpp
     mujoco_plant.cpp

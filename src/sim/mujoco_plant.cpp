@@ -3,13 +3,13 @@
 
 #include "model_perturbation.hpp"
 #include "mujoco_error_handlers.hpp"
-#include "scene_composer.hpp"
 
 #include <mujoco/mujoco.h>
 
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <random>
 
 namespace ahqp::sim {
@@ -98,20 +98,14 @@ struct MujocoPlant::Impl {
 
 void MujocoPlant::Impl::load() {
   detail::install_mujoco_handlers();
-  const std::string xml = detail::compose_scene_xml(settings.scene_file);
-  // MuJoCo 2.2.2 loads text only through its virtual file system (about 2 MB: on the heap).
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const std::string name = settings.scene_file.filename().string();
-  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
-    throw PlantSetupError("scene file '" + settings.scene_file.string() +
-                          "': cannot create the in-memory copy");
+  const std::string file = settings.scene_file.string();
+  if (!std::filesystem::is_regular_file(settings.scene_file)) {
+    throw PlantSetupError("scene file '" + file + "': not found or not a file");
   }
-  const int index = mj_findFileVFS(vfs.get(), name.c_str());
-  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
   char error[1024] = "";
   try {
-    m = mj_loadXML(name.c_str(), vfs.get(), error, sizeof(error));
+    // MuJoCo resolves <include file=...> relative to the including file's directory.
+    m = mj_loadXML(file.c_str(), nullptr, error, sizeof(error));
   } catch (const std::exception& e) {
     std::strncpy(error, e.what(), sizeof(error) - 1);
     m = nullptr;
@@ -119,12 +113,9 @@ void MujocoPlant::Impl::load() {
     std::strncpy(error, detail::last_mujoco_message().data(), sizeof(error) - 1);
     m = nullptr;
   }
-  mj_deleteVFS(vfs.get());
-  if (!m) {
-    throw PlantSetupError("scene file '" + settings.scene_file.string() + "': " + error);
-  }
+  if (!m) throw PlantSetupError("scene file '" + file + "': " + error);
   d = mj_makeData(m);
-  if (!d) throw PlantSetupError("scene file '" + settings.scene_file.string() + "': no mjData");
+  if (!d) throw PlantSetupError("scene file '" + file + "': MuJoCo could not make its data");
 }
 
 void MujocoPlant::Impl::map_arm_joints() {
