@@ -7,6 +7,7 @@ ahqp_add_library(sim
     gaz_friction.cpp
     force_impulse.cpp
     human_hand.cpp
+    spring_wall.cpp
     mujoco_error_handlers.cpp
     model_perturbation.cpp
     mujoco_plant.cpp

@@ -61,6 +61,10 @@ struct MujocoPlant::Impl {
   std::vector<double> initial_qpos, initial_qvel;  // the scene's initial state (all joints)
 
   Eigen::VectorXd q_true, dq_true, q_measured, dq_measured, tau;
+  double t_measured = 0.0;
+  int corrupt_index = -1, corrupt_ticks = 0, frozen_ticks = 0;
+  double corrupt_value = 0.0;
+  detail::BodyInertial flange_body_nominal;  // the flange site's body before any payload
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
   GazFriction gaz = GazFriction::panda();
@@ -85,6 +89,7 @@ struct MujocoPlant::Impl {
   void load();
   void map_arm_joints();
   void perturb();
+  void apply_payload(const robot::Payload& payload);
   // ---- real time ---------------------------------------------------------------------------
   bool warnings_raised();
   void run_step1();
@@ -175,11 +180,9 @@ void MujocoPlant::Impl::perturb() {
   m->opt.integrator =
       settings.integrator == PlantIntegrator::kImplicit ? mjINT_IMPLICIT : mjINT_EULER;
   detail::perturb_links(m, settings.perturbation, arm_bodies, dof_adr);
-  if (settings.perturbation.payload.mass > 0.0) {
-    const int body = m->site_bodyid[flange_site];
-    detail::write_inertial(m, body,
-                           detail::add_payload(m, detail::read_inertial(m, body), flange_site,
-                                               settings.perturbation.payload));
+  if (flange_site >= 0) {
+    flange_body_nominal = detail::read_inertial(m, m->site_bodyid[flange_site]);
+    apply_payload(settings.perturbation.payload);
   }
   if (settings.perturbation.gaz_friction) {
     if (n != 7) {
@@ -192,6 +195,18 @@ void MujocoPlant::Impl::perturb() {
   }
   // Quantities derived from masses (subtree masses, constraint scaling) follow the edits.
   mj_setConst(m, d);
+}
+
+void MujocoPlant::Impl::apply_payload(const robot::Payload& payload) {
+  const int body = m->site_bodyid[flange_site];
+  detail::write_inertial(m, body,
+                         detail::add_payload(m, flange_body_nominal, flange_site, payload));
+  // Subtree masses enter the COM-based quantities of the next position stage (mj_comPos).
+  for (int b = 0; b < m->nbody; ++b) m->body_subtreemass[b] = m->body_mass[b];
+  for (int b = m->nbody - 1; b > 0; --b) {
+    m->body_subtreemass[m->body_parentid[b]] += m->body_subtreemass[b];
+  }
+  kinematics_dirty = true;
 }
 
 bool MujocoPlant::Impl::warnings_raised() {
@@ -268,6 +283,11 @@ void MujocoPlant::Impl::read_true_state() {
 }
 
 void MujocoPlant::Impl::measure() {
+  if (frozen_ticks > 0) {
+    --frozen_ticks;
+    return;
+  }
+  t_measured = d->time;
   q_measured = q_true;
   dq_measured = dq_true;
   if (settings.noise.q_stddev > 0.0) {
@@ -275,6 +295,14 @@ void MujocoPlant::Impl::measure() {
   }
   if (settings.noise.dq_stddev > 0.0) {
     for (int i = 0; i < n; ++i) dq_measured[i] += settings.noise.dq_stddev * normal(rng);
+  }
+  if (corrupt_ticks > 0) {
+    --corrupt_ticks;
+    if (corrupt_index < n) {
+      q_measured[corrupt_index] = corrupt_value;
+    } else {
+      dq_measured[corrupt_index - n] = corrupt_value;
+    }
   }
 }
 
@@ -325,7 +353,7 @@ robot::RobotInterfaceStatus MujocoPlant::read_state(robot::RobotState& state) {
   if (state.q.size() != s.n || state.dq.size() != s.n) {
     return robot::RobotInterfaceStatus::kSizeMismatch;
   }
-  state.t = s.d->time;
+  state.t = s.t_measured;
   state.q = s.q_measured;
   state.dq = s.dq_measured;
   return s.status == PlantStatus::kOk ? robot::RobotInterfaceStatus::kOk
@@ -356,6 +384,8 @@ PlantError MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   s.warning = -1;
   for (int w = 0; w < mjNWARNING; ++w) s.warning_counts[w] = s.d->warning[w].number;
   s.rng.seed(s.settings.noise.seed);
+  s.corrupt_ticks = 0;
+  s.frozen_ticks = 0;
   detail::clear_mujoco_message();
   return set_arm_state(q, dq);
 }
@@ -429,6 +459,29 @@ const Eigen::VectorXd& MujocoPlant::true_q() const {
 }
 const Eigen::VectorXd& MujocoPlant::true_dq() const {
   return impl_->dq_true;
+}
+
+PlantError MujocoPlant::set_payload(const robot::Payload& payload) {
+  Impl& s = *impl_;
+  if (s.flange_site < 0) return PlantError::kBadId;
+  if (robot::validate(payload) != robot::PayloadError::none) return PlantError::kBadPayload;
+  s.apply_payload(payload);
+  return PlantError::kNone;
+}
+
+PlantError MujocoPlant::corrupt_measurement(int index, double value, int ticks) {
+  Impl& s = *impl_;
+  if (index < 0 || index >= 2 * s.n || ticks < 0) return PlantError::kBadArgument;
+  s.corrupt_index = index;
+  s.corrupt_value = value;
+  s.corrupt_ticks = ticks;
+  return PlantError::kNone;
+}
+
+PlantError MujocoPlant::freeze_measurement(int ticks) {
+  if (ticks < 0) return PlantError::kBadArgument;
+  impl_->frozen_ticks = ticks;
+  return PlantError::kNone;
 }
 
 int MujocoPlant::find_body(std::string_view body) const {

@@ -14,6 +14,10 @@ std::string_view to_string(PlantError error) {
       return "bad_id";
     case PlantError::kCapacityExceeded:
       return "capacity_exceeded";
+    case PlantError::kBadPayload:
+      return "bad_payload";
+    case PlantError::kBadArgument:
+      return "bad_argument";
   }
   return "unknown";
 }

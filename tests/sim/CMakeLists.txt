@@ -5,7 +5,7 @@ include(GoogleTest)
 # Files the tests read: the repository's models (scenes include the Panda file).
 set(_sim_test_definitions AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 
-add_executable(test_sim_human test_human_hand.cpp test_force_impulse.cpp)
+add_executable(test_sim_human test_human_hand.cpp test_force_impulse.cpp test_spring_wall.cpp)
 target_link_libraries(test_sim_human PRIVATE ahqp::sim GTest::gtest_main)
 gtest_discover_tests(test_sim_human)
 

@@ -215,6 +215,81 @@ TEST(MujocoPlant, PayloadAddsItsWeightTorquesAndItsInertia) {
   EXPECT_GT(dg_expected.cwiseAbs().maxCoeff(), 1.0);
 }
 
+TEST(MujocoPlant, PayloadChangedWhileRunningEqualsThePayloadGivenAtSetup) {
+  PlantSettings settings = scene_settings("panda_table.xml");
+  robot::Payload load;
+  load.mass = 2.0;
+  load.com = Eigen::Vector3d(0.0, 0.03, 0.1);
+  load.inertia = Eigen::Vector3d(0.003, 0.002, 0.001).asDiagonal();
+  settings.perturbation.payload = load;
+  MujocoPlant at_setup(settings);
+  MujocoPlant changed(scene_settings("panda_table.xml"));
+  MujocoPlant nominal(scene_settings("panda_table.xml"));
+  ASSERT_EQ(changed.set_payload(load), PlantError::kNone);
+  const Eigen::VectorXd qpos =
+      Eigen::Map<const Eigen::VectorXd>(at_setup.mj_data()->qpos, at_setup.mj_model()->nq);
+  Eigen::VectorXd g_setup, g_changed, g_nominal;
+  Eigen::MatrixXd H_setup, H_changed, H_nominal;
+  gravity_and_mass(at_setup.mj_model(), qpos, g_setup, H_setup);
+  gravity_and_mass(changed.mj_model(), qpos, g_changed, H_changed);
+  gravity_and_mass(nominal.mj_model(), qpos, g_nominal, H_nominal);
+  EXPECT_LT((g_setup - g_changed).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((H_setup - H_changed).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((g_setup - g_nominal).cwiseAbs().maxCoeff(), 1.0);
+  // The same torques give the same motion.
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd tau = hold_torque(nominal, ready_pose());
+    at_setup.write_torque(at_setup.time(), tau);
+    changed.write_torque(changed.time(), tau);
+  }
+  EXPECT_LT((at_setup.true_q() - changed.true_q()).cwiseAbs().maxCoeff(), 1e-12);
+  // Removing it restores the nominal body; an invalid payload is refused.
+  ASSERT_EQ(changed.set_payload(robot::Payload{}), PlantError::kNone);
+  gravity_and_mass(changed.mj_model(), qpos, g_changed, H_changed);
+  EXPECT_LT((g_changed - g_nominal).cwiseAbs().maxCoeff(), 1e-12);
+  robot::Payload bad;
+  bad.mass = -1.0;
+  EXPECT_EQ(changed.set_payload(bad), PlantError::kBadPayload);
+}
+
+TEST(MujocoPlant, CorruptedAndFrozenMeasurementsLeaveTheTrueStateAlone) {
+  MujocoPlant plant(scene_settings("panda_table.xml"));
+  robot::RobotState state, previous;
+  state.resize(7);
+  previous.resize(7);
+  const auto tick = [&] { plant.write_torque(plant.time(), hold_torque(plant, ready_pose())); };
+  ASSERT_EQ(plant.corrupt_measurement(3, std::nan(""), 2), PlantError::kNone);
+  for (int k = 0; k < 2; ++k) {
+    tick();
+    plant.read_state(state);
+    EXPECT_TRUE(std::isnan(state.q[3]));
+    EXPECT_TRUE(plant.true_q().allFinite());
+  }
+  tick();
+  plant.read_state(state);
+  EXPECT_TRUE(state.q.allFinite());
+  ASSERT_EQ(plant.corrupt_measurement(7 + 6, INFINITY, 1), PlantError::kNone);  // q̇_7
+  tick();
+  plant.read_state(state);
+  EXPECT_TRUE(std::isinf(state.dq[6]));
+  EXPECT_EQ(plant.corrupt_measurement(14, 0.0), PlantError::kBadArgument);
+
+  tick();
+  ASSERT_EQ(plant.read_state(previous), robot::RobotInterfaceStatus::kOk);
+  ASSERT_EQ(plant.freeze_measurement(3), PlantError::kNone);
+  for (int k = 0; k < 3; ++k) {
+    plant.write_torque(plant.time(), hold_torque(plant, ready_pose()) + Eigen::VectorXd::Ones(7));
+    plant.read_state(state);
+    EXPECT_EQ(state.t, previous.t);
+    EXPECT_EQ(state.q, previous.q);
+  }
+  EXPECT_NE(plant.true_q(), previous.q);
+  tick();
+  plant.read_state(state);
+  EXPECT_EQ(state.t, plant.time());
+  EXPECT_EQ(state.q, plant.true_q());
+}
+
 TEST(MujocoPlant, GazFrictionActsAgainstTheJointVelocity) {
   PlantSettings settings = scene_settings("panda_table.xml");
   settings.perturbation.gaz_friction = true;

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 namespace {
@@ -76,6 +77,9 @@ TEST(PlantRealtime, TicksWithForcesGraspsContactsAndNoiseNeverAllocate) {
   }
   robot::RobotState state;
   state.resize(plant.num_joints());
+  robot::Payload payload;
+  payload.mass = 0.5;
+  payload.com = Eigen::Vector3d(0, 0, 0.05);
   double contact_sum = 0.0;
   int ok_ticks = 0;
 
@@ -83,12 +87,16 @@ TEST(PlantRealtime, TicksWithForcesGraspsContactsAndNoiseNeverAllocate) {
   counting = true;
   for (int k = 0; k < 500; ++k) {
     plant.read_state(state);
+    if (!state.q.allFinite()) state.q = plant.true_q();  // the corrupted tick
     for (int i = 0; i < 7; ++i) {
       tau[i] =
           K[i] * (q_ref[i] - state.q[i]) - D[i] * state.dq[i] + plant.mj_data()->qfrc_bias[dofs[i]];
     }
     if (k == 50) plant.attach(grasp);
     if (k == 400) plant.release(grasp);
+    if (k == 100) plant.set_payload(payload);  // faults of issue 6 are real-time calls too
+    if (k == 200) plant.corrupt_measurement(2, std::numeric_limits<double>::quiet_NaN(), 1);
+    if (k == 300) plant.freeze_measurement(5);
     const Eigen::Vector3d f =
         hand.force(state.t, plant.point_position(tcp), plant.point_velocity(tcp)) +
         pushes.force(state.t);

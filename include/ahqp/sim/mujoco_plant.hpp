@@ -82,6 +82,18 @@ class MujocoPlant final : public robot::RobotInterface {
   const Eigen::VectorXd& true_q() const;
   const Eigen::VectorXd& true_dq() const;
 
+  // --- faults (issue 6) ---------------------------------------------------------------------
+  /// Replaces the payload at the flange while running (a sudden load change): the body that holds
+  /// the flange site becomes the rigid union of its nominal inertial and `payload`. No allocation;
+  /// MuJoCo's constraint scaling (invweight0) keeps its setup value. kBadPayload when invalid.
+  PlantError set_payload(const robot::Payload& payload);
+  /// The measurements of the next `ticks` steps have entry `index` of [q; q̇] (0 <= index < 2n)
+  /// replaced by `value` (e.g. NaN or ±Inf); the true state is untouched.
+  PlantError corrupt_measurement(int index, double value, int ticks = 1);
+  /// The next `ticks` steps do not refresh the measurement: read_state() repeats the last one,
+  /// time stamp included (stale packets).
+  PlantError freeze_measurement(int ticks);
+
   // --- names (setup; throw PlantSetupError when unknown) ------------------------------------
   int body_id(std::string_view body) const;
   /// Id or -1 (never throws).

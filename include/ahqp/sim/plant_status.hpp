@@ -20,6 +20,8 @@ enum class PlantError {
   kNonFinite,         ///< NaN or ±Inf in an input
   kBadId,             ///< an id (point load, grasp, body) that setup did not hand out
   kCapacityExceeded,  ///< more point loads than PlantSettings::max_point_loads
+  kBadPayload,        ///< a payload that fails robot::validate()
+  kBadArgument,       ///< an index or tick count out of its range
 };
 
 /// Says what a step found.
