@@ -322,7 +322,8 @@ TEST(MujocoPlant, MujocoWarningBecomesAnErrorStatusAndLatches) {
   const PlantStatus status = plant.step();
   EXPECT_EQ(status, PlantStatus::kMujocoWarning);
   EXPECT_NE(plant.last_warning(), -1);
-  EXPECT_NE(plant.last_warning_name(), "none");
+  EXPECT_EQ(plant.last_warning_name(), "bad_qacc");
+  EXPECT_NE(plant.last_message().find("QACC"), std::string_view::npos) << plant.last_message();
   EXPECT_EQ(plant.step(), PlantStatus::kFaulted);
   robot::RobotState state;
   state.resize(7);
