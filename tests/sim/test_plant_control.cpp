@@ -5,6 +5,7 @@
 
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/sim/spring_wall.hpp>
 
 #include <gtest/gtest.h>
 
@@ -114,6 +115,57 @@ TEST_F(PlantControl, TwentyNewtonPushDeflectsTheToolAsTheJointStiffnessPredicts)
     for (int k = 0; k < 3000; ++k) tick(q0, true);
     EXPECT_LT((plant_.point_position(point) - x0).norm(), 1e-3 * predicted.norm());
   }
+}
+
+// The tool's target lies 20 mm inside a wall of stiffness k_w (a SpringWall force on the tool
+// point). Wall and arm act as springs in series: the settled penetration is
+// δ = 0.02 / (1 + c k_w), c = nᵀ J K⁻¹ Jᵀ n the arm's compliance along the wall normal at q0.
+// Up to 10⁵ N/m the plant settles (no sustained oscillation at 1 kHz).
+TEST_F(PlantControl, ToolPressedIntoASpringWallSettlesAtTheSeriesSpringPenetration) {
+  const Eigen::VectorXd q0 = ready_pose();
+  robot::update(model_, data_, q0, Eigen::VectorXd::Zero(7));
+  Eigen::MatrixXd J(6, 7);
+  robot::frame_jacobian(model_, data_, model_.tool_frame(), J);
+  const Eigen::Vector3d x0 = robot::frame_pose(model_, data_, model_.tool_frame()).translation();
+  const Eigen::Vector3d n = Eigen::Vector3d(-1, 0, -1).normalized();  // free side: back and down
+  const Eigen::Matrix<double, 7, 7> K_inv = K_.cwiseInverse().asDiagonal();
+  const double c = n.dot(J.topRows(3) * K_inv * J.topRows(3).transpose() * n);
+  const int tcp = plant_.add_point_load("tcp");
+  int index = 0;
+  for (double k_wall : {1e2, 1e4, 1e5}) {
+    SpringWallSettings wall_settings;
+    wall_settings.normal = n;
+    wall_settings.point = x0 + 0.02 * n;  // the target is 20 mm behind the surface
+    wall_settings.stiffness = k_wall;
+    const SpringWall wall(wall_settings);
+    ASSERT_EQ(plant_.reset(q0, Eigen::VectorXd::Zero(7)), PlantError::kNone);
+    double late_speed = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      plant_.set_point_force(tcp,
+                             wall.force(plant_.point_position(tcp), plant_.point_velocity(tcp)));
+      tick(q0, true);
+      if (k >= 2000) late_speed = std::max(late_speed, plant_.point_velocity(tcp).norm());
+    }
+    const double predicted = 0.02 / (1.0 + c * k_wall);
+    const double depth = wall.penetration(plant_.point_position(tcp));
+    EXPECT_NEAR(depth, predicted, 0.05 * predicted) << "k_wall = " << k_wall;
+    EXPECT_LT(late_speed, 1e-4) << "k_wall = " << k_wall;
+    RecordProperty("penetration_ratio_" + std::to_string(index++), scientific(depth / predicted));
+  }
+}
+
+TEST_F(PlantControl, ImplicitIntegratorAlsoHoldsTheArmUnderGravityCompensation) {
+  PlantSettings settings = scene_settings("panda_table.xml");
+  settings.integrator = PlantIntegrator::kImplicit;
+  MujocoPlant implicit_plant(settings);
+  const Eigen::VectorXd q0 = ready_pose();
+  implicit_plant.reset(q0, Eigen::VectorXd::Zero(7));
+  for (int k = 0; k < 2000; ++k) {
+    implicit_plant.read_state(state_);
+    robot::update(model_, data_, state_.q, state_.dq);
+    implicit_plant.write_torque(state_.t, robot::gravity(data_));
+  }
+  EXPECT_LE((implicit_plant.true_q() - q0).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 }  // namespace
