@@ -4,6 +4,7 @@
 #include "plant_test_support.hpp"
 
 #include <ahqp/robot/robot_model.hpp>
+#include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
 #include <ahqp/sim/spring_wall.hpp>
 
@@ -152,6 +153,52 @@ TEST_F(PlantControl, ToolPressedIntoASpringWallSettlesAtTheSeriesSpringPenetrati
     EXPECT_LT(late_speed, 1e-4) << "k_wall = " << k_wall;
     RecordProperty("penetration_ratio_" + std::to_string(index++), scientific(depth / predicted));
   }
+}
+
+// The person grasps the impedance-held tool and pulls the hand up 80 mm: hand spring and arm act in
+// series, so the tool rises Δz = 0.08 k_h c / (1 + k_h c) (c = e_zᵀ J K⁻¹ Jᵀ e_z) and the person
+// holds f = k_h (0.08 − Δz); after the release the tool returns.
+TEST_F(PlantControl, PersonPullingTheToolUpMovesItAsHandAndArmSpringsInSeries) {
+  const Eigen::VectorXd q0 = ready_pose();
+  robot::update(model_, data_, q0, Eigen::VectorXd::Zero(7));
+  Eigen::MatrixXd J(6, 7);
+  robot::frame_jacobian(model_, data_, model_.tool_frame(), J);
+  const Eigen::Matrix<double, 7, 7> K_inv = K_.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd C = J.topRows(3) * K_inv * J.topRows(3).transpose();
+  HumanHandSettings settings;
+  settings.waypoints = {{0.2, Eigen::Vector3d::Zero()}, {1.2, Eigen::Vector3d(0, 0, 0.08)}};
+  settings.grasp_time = 0.1;
+  settings.release_time = 4.0;
+  settings.stiffness = 500.0;
+  settings.damping = 30.0;
+  settings.force_limit = 100.0;
+  HumanHand hand(settings);
+  const int tcp = plant_.add_point_load("tcp");
+  ASSERT_EQ(plant_.reset(q0, Eigen::VectorXd::Zero(7)), PlantError::kNone);
+  const Eigen::Vector3d x0 = plant_.point_position(tcp);
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3900; ++k) {  // until 3.9 s: settled, still grasped
+    f = hand.force(plant_.time(), plant_.point_position(tcp), plant_.point_velocity(tcp));
+    plant_.set_point_force(tcp, f);
+    tick(q0, true);
+  }
+  // Linear series springs: (I + k_h C) Δx = k_h C (0, 0, 0.08).
+  const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + settings.stiffness * C;
+  const Eigen::Vector3d dx_predicted =
+      A.inverse() * (settings.stiffness * C * Eigen::Vector3d(0, 0, 0.08));
+  const Eigen::Vector3d dx = plant_.point_position(tcp) - x0;
+  EXPECT_LT((dx - dx_predicted).norm(), 0.05 * dx_predicted.norm())
+      << dx.transpose() << " vs " << dx_predicted.transpose();
+  EXPECT_NEAR(f.z(), settings.stiffness * (0.08 - dx.z()), 1e-2);
+  RecordProperty("rise_mm", scientific(1e3 * dx.z()));
+  RecordProperty("rise_predicted_mm", scientific(1e3 * dx_predicted.z()));
+  RecordProperty("held_force_N", scientific(f.z()));
+  for (int k = 0; k < 3000; ++k) {
+    plant_.set_point_force(
+        tcp, hand.force(plant_.time(), plant_.point_position(tcp), plant_.point_velocity(tcp)));
+    tick(q0, true);
+  }
+  EXPECT_LT((plant_.point_position(tcp) - x0).norm(), 1e-3 * dx_predicted.norm());
 }
 
 TEST_F(PlantControl, ImplicitIntegratorAlsoHoldsTheArmUnderGravityCompensation) {
