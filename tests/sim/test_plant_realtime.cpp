@@ -1,5 +1,6 @@
-// The plant's per-tick calls never allocate: Eigen's allocation check is off and a global
-// operator new hook counts every C++ allocation while the ticks run.
+// The plant's per-tick calls never allocate: Eigen's allocation check is off, a global operator new
+// hook counts every C++ allocation and (glibc) malloc/calloc/realloc/aligned_alloc wrappers count
+// the C allocations of MuJoCo's code while the ticks run.
 #include "plant_test_support.hpp"
 
 #include <ahqp/sim/force_impulse.hpp>
@@ -16,12 +17,41 @@
 
 namespace {
 std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
+std::atomic<long> allocations{0};    // C++ operator new
+std::atomic<long> c_allocations{0};  // C malloc family (MuJoCo's own code)
+
+void count(std::atomic<long>& counter) {
+  if (counting.load(std::memory_order_relaxed)) counter.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
+// glibc: the malloc family is replaceable; these count, then call glibc's implementation.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void* malloc(std::size_t size) {
+  count(c_allocations);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count(c_allocations);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count(c_allocations);
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count(c_allocations);
+  return __libc_memalign(alignment, size);
+}
+}
+
 void* operator new(std::size_t size) {
-  if (counting.load()) allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  count(allocations);
+  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t size) {
@@ -109,14 +139,18 @@ TEST(PlantRealtime, TicksWithForcesGraspsContactsAndNoiseNeverAllocate) {
   Eigen::internal::set_is_malloc_allowed(true);
 
   EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(c_allocations.load(), 0);
   EXPECT_EQ(ok_ticks, 500);
   EXPECT_GT(contact_sum, 0.0);
-  // The hook does count: a plain allocation is seen.
+  // The hooks do count: a plain allocation of each kind is seen.
   counting = true;
   auto* probe = new int(3);
+  void* c_probe = std::malloc(16);
   counting = false;
   delete probe;
+  std::free(c_probe);
   EXPECT_EQ(allocations.load(), 1);
+  EXPECT_EQ(c_allocations.load(), 1);
 }
 
 }  // namespace
