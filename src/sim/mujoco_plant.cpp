@@ -686,6 +686,10 @@ double MujocoPlant::contact_normal_force(int body_a, int body_b, bool whole_subt
   return total;
 }
 
+Eigen::Map<const Eigen::VectorXd> MujocoPlant::scene_qpos() const {
+  return Eigen::Map<const Eigen::VectorXd>(impl_->d->qpos, impl_->m->nq);
+}
+
 const mjModel_* MujocoPlant::mj_model() const {
   return impl_->m;
 }

@@ -42,6 +42,9 @@ TEST(SceneFiles, BoxFillingSceneHasTheContainerAndBoxesOfTheIssue) {
   const mjModel* m = plant.mj_model();
   const mjData* d = plant.mj_data();
   EXPECT_EQ(m->nq, 7 + 3 * 7);  // free joints of the three items: nq != 7
+  ASSERT_EQ(plant.scene_qpos().size(), m->nq);
+  EXPECT_EQ(plant.scene_qpos().head(7), plant.true_q());  // the robot comes first in the scene
+  EXPECT_LT((plant.scene_qpos().segment<3>(7) - Eigen::Vector3d(0.60, 0, 0.03)).norm(), 1e-12);
   ASSERT_EQ(plant.num_joints(), 7);
   EXPECT_EQ(plant.joint_names()[6], "joint7");
   EXPECT_LT((plant.true_q() - ready_pose()).norm(), 1e-12);

@@ -140,6 +140,11 @@ class MujocoPlant final : public robot::RobotInterface {
   /// e.g. the robot's base body stands for the whole arm.
   double contact_normal_force(int body_a, int body_b, bool whole_subtrees = false) const;
 
+  /// The scene's whole generalised position (MuJoCo qpos: nq entries, free objects included), as
+  /// render::SnapshotRenderer::render() takes it. A view into the plant's data: valid until the
+  /// next step.
+  Eigen::Map<const Eigen::VectorXd> scene_qpos() const;
+
   /// The plant's own MuJoCo model and data (read-only; e.g. for rendering).
   const mjModel_* mj_model() const;
   const mjData_* mj_data() const;
