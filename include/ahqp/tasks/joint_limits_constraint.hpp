@@ -1,0 +1,41 @@
+// The joint limits of the hard level: position (16) with braking distance, velocity (17),
+// acceleration (18) and jerk, on the controller's own references, as one bound row per joint.
+#pragma once
+
+#include <ahqp/tasks/task.hpp>
+
+namespace ahqp::tasks {
+
+struct JointLimitsSettings {
+  bool position = true;
+  bool velocity = true;
+  bool acceleration = true;
+  bool jerk = true;
+  /// The braking bound assumes this fraction of q̈_max (the rest is slack for the discrete time
+  /// and the jerk limit, so the bounds of consecutive ticks stay compatible).
+  double braking_fraction = 0.5;
+  /// Every velocity, acceleration and jerk limit is multiplied by this (≤ 1 keeps a margin).
+  double scale = 1.0;
+};
+
+/// n bound rows lower_i ≤ q̇_i ≤ upper_i. Per joint, the interval is built in priority order
+/// (velocity_interval.hpp): position+braking (q_d(t−Δt)), velocity, acceleration (χ(t−Δt)), jerk
+/// (the previous reference acceleration); a lower-priority piece that would empty the interval is
+/// violated as little as possible instead, so the hard level is always feasible on its own.
+class JointLimitsConstraint final : public Task {
+ public:
+  explicit JointLimitsConstraint(const JointLimitsSettings& settings = {},
+                                 std::string name = "joint_limits")
+      : Task(std::move(name)), settings_(settings) {}
+
+  RowCounts row_counts(const VariableLayout& layout) const override;
+  void write(const TickContext& context, TaskRows& rows) const override;
+
+  JointLimitsSettings& settings() { return settings_; }
+  const JointLimitsSettings& settings() const { return settings_; }
+
+ private:
+  JointLimitsSettings settings_;
+};
+
+}  // namespace ahqp::tasks

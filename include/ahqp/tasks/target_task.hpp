@@ -1,0 +1,46 @@
+// The target task (12) with a convergence gain: x_d is driven toward a target pose x_t.
+#pragma once
+
+#include <ahqp/tasks/task.hpp>
+
+namespace ahqp::tasks {
+
+struct TargetTaskSettings {
+  double K_t = 4.0;                ///< convergence gain (1/s); the literal (12) is K_t = 1/Δt
+  double max_linear_speed = 0.5;   ///< m/s cap on the requested ẋ_d (inf: none)
+  double max_angular_speed = 1.0;  ///< rad/s cap on the requested angular ẋ_d (inf: none)
+  /// Time constant (s) of the first-order filter through which a changed target reaches the rows,
+  /// so that set_target() never makes the requested ẋ_d jump; 0 applies a new target at once.
+  double smoothing_time = 0.2;
+};
+
+/// Augmented layout only (0 rows in the classical one):
+///   [0  I Δt] χ = Δt · sat(K_t (x_t ⊖ x_d(t−Δt)))           (m rows)
+/// where sat() caps the linear and angular parts at the maximum speeds, and x_t is the filtered
+/// target. The orientation rows (m = 6) use the rotation vector of R_t R_dᵀ.
+class TargetTask final : public Task {
+ public:
+  explicit TargetTask(const Eigen::Isometry3d& X_Wt = Eigen::Isometry3d::Identity(),
+                      const TargetTaskSettings& settings = {}, std::string name = "target");
+
+  RowCounts row_counts(const VariableLayout& layout) const override;
+  void advance(const TickContext& context) override;
+  void write(const TickContext& context, TaskRows& rows) const override;
+
+  /// The commanded target; the rows follow it through the smoothing filter.
+  void set_target(const Eigen::Isometry3d& X_Wt);
+  /// Sets both the commanded and the filtered target (a jump: use at setup or when re-anchoring).
+  void reset_target(const Eigen::Isometry3d& X_Wt);
+  const Eigen::Isometry3d& target() const { return X_Wt_; }
+  const Eigen::Isometry3d& filtered_target() const { return X_Wt_filtered_; }
+
+  TargetTaskSettings& settings() { return settings_; }
+  const TargetTaskSettings& settings() const { return settings_; }
+
+ private:
+  Eigen::Isometry3d X_Wt_;
+  Eigen::Isometry3d X_Wt_filtered_;
+  TargetTaskSettings settings_;
+};
+
+}  // namespace ahqp::tasks

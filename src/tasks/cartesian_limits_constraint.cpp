@@ -1,0 +1,34 @@
+#include <ahqp/tasks/cartesian_limits_constraint.hpp>
+#include <ahqp/tasks/velocity_interval.hpp>
+
+namespace ahqp::tasks {
+
+RowCounts CartesianLimitsConstraint::row_counts(const VariableLayout& layout) const {
+  return {0, 0, layout.xdot_size()};
+}
+
+void CartesianLimitsConstraint::write(const TickContext& context, TaskRows& rows) const {
+  const VariableLayout& layout = context.layout;
+  const double dt = context.dt;
+  const Eigen::Vector3d p_d = context.X_Wd_prev.translation();
+  for (int r = 0; r < layout.xdot_size(); ++r) {
+    VelocityInterval interval;
+    if (limits_.position && r < 3) {
+      interval = position_interval(p_d(r), limits_.p_min(r), limits_.p_max(r),
+                                   limits_.braking_fraction * limits_.xddot_max(r), dt);
+    }
+    if (limits_.velocity) {
+      interval = intersect_in_priority(interval, velocity_interval(limits_.xdot_max(r)));
+    }
+    if (limits_.acceleration) {
+      interval = intersect_in_priority(
+          interval, acceleration_interval(context.xdot_d_prev(r), limits_.xddot_max(r), dt));
+    }
+    rows.bound_index(r) = layout.xdot_offset() + r;
+    rows.bound_coefficient(r) = 1.0;
+    rows.bound_lower(r) = interval.lo;
+    rows.bound_upper(r) = interval.hi;
+  }
+}
+
+}  // namespace ahqp::tasks

@@ -1,0 +1,40 @@
+#include <ahqp/robot/joint_limits.hpp>
+#include <ahqp/tasks/joint_limits_constraint.hpp>
+#include <ahqp/tasks/velocity_interval.hpp>
+
+namespace ahqp::tasks {
+
+RowCounts JointLimitsConstraint::row_counts(const VariableLayout& layout) const {
+  return {0, 0, layout.n};
+}
+
+void JointLimitsConstraint::write(const TickContext& context, TaskRows& rows) const {
+  const robot::JointLimits& limits = *context.limits;
+  const double dt = context.dt;
+  const double s = settings_.scale;
+  for (int i = 0; i < context.layout.n; ++i) {
+    VelocityInterval interval;
+    if (settings_.position) {
+      interval = position_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i),
+                                   settings_.braking_fraction * s * limits.ddq_max(i), dt);
+    }
+    if (settings_.velocity) {
+      interval = intersect_in_priority(interval, velocity_interval(s * limits.dq_max(i)));
+    }
+    if (settings_.acceleration) {
+      interval = intersect_in_priority(
+          interval, acceleration_interval(context.dq_d_prev(i), s * limits.ddq_max(i), dt));
+    }
+    if (settings_.jerk) {
+      interval = intersect_in_priority(
+          interval,
+          jerk_interval(context.dq_d_prev(i), context.ddq_d_prev(i), s * limits.dddq_max(i), dt));
+    }
+    rows.bound_index(i) = i;
+    rows.bound_coefficient(i) = 1.0;
+    rows.bound_lower(i) = interval.lo;
+    rows.bound_upper(i) = interval.hi;
+  }
+}
+
+}  // namespace ahqp::tasks

@@ -1,0 +1,252 @@
+// Each objective's rows against the paper's equation written out here, on random states.
+#include "task_test_support.hpp"
+
+#include <ahqp/tasks/cartesian_motion_reduction_task.hpp>
+#include <ahqp/tasks/clik_task.hpp>
+#include <ahqp/tasks/joint_displacement_task.hpp>
+#include <ahqp/tasks/obstacle_distance_task.hpp>
+#include <ahqp/tasks/posture_task.hpp>
+#include <ahqp/tasks/regularisation_task.hpp>
+#include <ahqp/tasks/target_task.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ahqp::tasks {
+namespace {
+
+using testing::random_context;
+using testing::random_pose;
+using testing::random_vector;
+using testing::RowBuffers;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Rotation vector of R through the quaternion logarithm: independent of the code's AngleAxis path.
+Eigen::Vector3d quaternion_log(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  if (q.w() < 0) q.coeffs() *= -1;
+  const double s = q.vec().norm();
+  if (s < 1e-15) return Eigen::Vector3d::Zero();
+  return 2.0 * std::atan2(s, q.w()) * q.vec() / s;
+}
+
+// x_1 ⊖ x_2 written out: position difference and rotation vector of R_1 R_2ᵀ.
+Vector6d difference(const Eigen::Isometry3d& X_1, const Eigen::Isometry3d& X_2) {
+  Vector6d e;
+  e << X_1.translation() - X_2.translation(),
+      quaternion_log(X_1.linear() * X_2.linear().transpose());
+  return e;
+}
+
+struct Case {
+  Layout layout;
+  int m;
+};
+const Case kCases[] = {{Layout::kAugmented, 6},
+                       {Layout::kAugmented, 3},
+                       {Layout::kClassical, 6},
+                       {Layout::kClassical, 3}};
+
+TEST(ClikTask, RowsAreEquationTenAugmentedAndSixClassical) {
+  std::mt19937 rng(10);
+  const robot::JointLimits limits = testing::panda_limits();
+  for (const Case& c : kCases) {
+    const VariableLayout layout{c.layout, 7, c.m};
+    for (int k = 0; k < 50; ++k) {
+      TickContext context = random_context(rng, layout, limits);
+      const Vector6d K_p = (random_vector(rng, 6).array().abs() * 20).matrix();
+      const ClikTask task(K_p);
+      RowBuffers rows(task, layout);
+      rows.write(task, context);
+      ASSERT_EQ(rows.A.rows(), c.m);
+      const Eigen::VectorXd chi = random_vector(rng, layout.num_variables());
+      const Eigen::VectorXd dq = chi.head(7);
+      const Vector6d e = difference(context.X_Wd_prev, context.X_Wa);
+      Eigen::VectorXd expected(c.m);
+      if (layout.augmented()) {
+        // (9): J q̇ − ẋ_d − K_p (x_d(t−Δt) + ẋ_d Δt − x_a).
+        const Eigen::VectorXd xdot = chi.tail(c.m);
+        for (int r = 0; r < c.m; ++r) {
+          expected(r) = context.J.row(r).dot(dq) - xdot(r) - K_p(r) * (e(r) + xdot(r) * context.dt);
+        }
+      } else {
+        // (6): J q̇ − (ẋ_d + K_p (x_d − x_a)).
+        for (int r = 0; r < c.m; ++r) {
+          expected(r) = context.J.row(r).dot(dq) - context.xdot_d_ref(r) - K_p(r) * e(r);
+        }
+      }
+      EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(TargetTask, RowsAreEquationTwelveWithGain) {
+  std::mt19937 rng(11);
+  const robot::JointLimits limits = testing::panda_limits();
+  TargetTaskSettings settings;
+  settings.max_linear_speed = kInf;
+  settings.max_angular_speed = kInf;
+  settings.smoothing_time = 0.0;
+  for (const Case& c : kCases) {
+    const VariableLayout layout{c.layout, 7, c.m};
+    for (int k = 0; k < 50; ++k) {
+      TickContext context = random_context(rng, layout, limits);
+      settings.K_t = 1.0 + 10.0 * std::abs(random_vector(rng, 1)(0));
+      // Targets within π of the reference so that the rotation vector is unique.
+      Eigen::Isometry3d X_t = random_pose(rng);
+      TargetTask task(X_t, settings);
+      RowBuffers rows(task, layout);
+      rows.write(task, context);
+      if (!layout.augmented()) {
+        EXPECT_EQ(rows.A.rows(), 0);
+        continue;
+      }
+      const Eigen::VectorXd chi = random_vector(rng, layout.num_variables());
+      // ‖x_d − x_t‖ with x_d = x_d(t−Δt) + ẋ_d Δt, the step asked for scaled by K_t Δt.
+      const Vector6d e = difference(X_t, context.X_Wd_prev);
+      const Eigen::VectorXd expected =
+          context.dt * chi.tail(c.m) - settings.K_t * context.dt * e.head(c.m);
+      EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(TargetTask, RequestedSpeedIsCappedAndTargetChangesAreFiltered) {
+  std::mt19937 rng(12);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  context.X_Wd_prev = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_t = Eigen::Isometry3d::Identity();
+  X_t.translation() << 2.0, 0.0, 0.0;
+  TargetTaskSettings settings;  // defaults: 0.5 m/s cap, 0.2 s smoothing
+  TargetTask task(X_t, settings);
+  RowBuffers rows(task, layout);
+  rows.write(task, context);
+  // The requested ẋ_d is b / Δt (A's ẋ_d block is Δt I).
+  EXPECT_NEAR((rows.b.head(3) / context.dt).norm(), settings.max_linear_speed, 1e-12);
+
+  // A new target reaches the rows through a first-order filter: after one time constant the
+  // filtered target has covered 1 − e⁻¹ of the step (to the accuracy of the discrete filter).
+  Eigen::Isometry3d X_new = X_t;
+  X_new.translation() << 2.0, 0.3, 0.0;
+  task.set_target(X_new);
+  const int ticks = static_cast<int>(std::round(settings.smoothing_time / context.dt));
+  double previous = 0.0;
+  for (int k = 0; k < ticks; ++k) {
+    task.advance(context);
+    const double y = task.filtered_target().translation().y();
+    EXPECT_GT(y, previous);
+    previous = y;
+  }
+  EXPECT_NEAR(previous / 0.3, 1.0 - std::exp(-1.0), 2e-3);
+}
+
+TEST(PostureTask, RowsAreEquationThirteenWithGain) {
+  std::mt19937 rng(13);
+  const robot::JointLimits limits = testing::panda_limits();
+  for (const Case& c : kCases) {
+    const VariableLayout layout{c.layout, 7, c.m};
+    TickContext context = random_context(rng, layout, limits);
+    const Eigen::VectorXd q_ref = random_vector(rng, 7);
+    const double gain = 3.0;
+    const PostureTask task(q_ref, gain);
+    RowBuffers rows(task, layout);
+    rows.write(task, context);
+    const Eigen::VectorXd chi = random_vector(rng, layout.num_variables());
+    // q_d − q_ref driven at rate K: q̇ Δt − K Δt (q_ref − q_a).
+    const Eigen::VectorXd expected =
+        context.dt * chi.head(7) - gain * context.dt * (q_ref - context.q);
+    EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
+  }
+}
+
+TEST(RegularisationTask, RowsAreEquationElevenOnTheSelectedPart) {
+  std::mt19937 rng(14);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  const double rho = 0.7;
+  struct Expect {
+    RegularisedPart part;
+    int first, count;
+  };
+  for (const Expect& e :
+       {Expect{RegularisedPart::kJointVelocity, 0, 7},
+        Expect{RegularisedPart::kCartesianVelocity, 7, 6}, Expect{RegularisedPart::kBoth, 0, 13}}) {
+    for (RegularisationMode mode : {RegularisationMode::kMagnitude, RegularisationMode::kChange}) {
+      const RegularisationTask task(rho, e.part, mode);
+      RowBuffers rows(task, layout);
+      rows.write(task, context);
+      Eigen::VectorXd expected = rho * chi.segment(e.first, e.count);
+      if (mode == RegularisationMode::kChange) {
+        expected -= rho * context.chi_prev.segment(e.first, e.count);
+      }
+      EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
+    }
+  }
+  // The Cartesian part does not exist in the classical layout.
+  const RegularisationTask cartesian(rho, RegularisedPart::kCartesianVelocity);
+  EXPECT_EQ(cartesian.row_counts({Layout::kClassical, 7, 6}).equalities, 0);
+}
+
+TEST(JointDisplacementTask, RowsAreWeightedDisplacement) {
+  std::mt19937 rng(15);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  const Eigen::VectorXd w = random_vector(rng, 7).cwiseAbs();
+  const JointDisplacementTask task(w);
+  RowBuffers rows(task, layout);
+  rows.write(task, context);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  // q_d(t) − q_d(t−Δt) = q̇ Δt, weighted.
+  const Eigen::VectorXd expected = w.cwiseProduct(chi.head(7)) * context.dt;
+  EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
+}
+
+TEST(CartesianMotionReductionTask, RowsAreVelocityOrFiniteDifferenceAcceleration) {
+  std::mt19937 rng(16);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  const double w = 2.0;
+  const CartesianMotionReductionTask velocity(CartesianReduction::kVelocity, w);
+  RowBuffers v_rows(velocity, layout);
+  v_rows.write(velocity, context);
+  EXPECT_LT((v_rows.A * chi - v_rows.b - w * chi.tail(6)).norm(), 1e-12);
+  const CartesianMotionReductionTask acceleration(CartesianReduction::kAcceleration, w);
+  RowBuffers a_rows(acceleration, layout);
+  a_rows.write(acceleration, context);
+  const Eigen::VectorXd ddx = (chi.tail(6) - context.xdot_d_prev) / context.dt;
+  EXPECT_LT((a_rows.A * chi - a_rows.b - w * ddx).norm(), 1e-9 * ddx.norm());
+}
+
+TEST(ObstacleDistanceTask, RowsPushTheReferenceAwayInsideTheActivationZone) {
+  std::mt19937 rng(17);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  const Eigen::Vector3d p = context.X_Wd_prev.translation();
+  const Eigen::Vector3d direction = Eigen::Vector3d(1, 2, 2) / 3.0;
+  const double safe = 0.05, active = 0.15, gain = 5.0, radius = 0.1;
+  // Obstacle 0 at distance 0.1 (inside the zone), obstacle 1 at 0.3 (outside).
+  std::vector<SphereObstacle> obstacles{{p - direction * (radius + 0.1), radius},
+                                        {p - direction * (radius + 0.3), radius}};
+  const ObstacleDistanceTask task(obstacles, safe, active, gain);
+  RowBuffers rows(task, layout);
+  rows.write(task, context);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  const double alpha = (active - 0.1) / (active - safe);
+  const double expected = alpha * direction.dot(chi.segment<3>(7)) - alpha * gain * (safe - 0.1);
+  EXPECT_NEAR((rows.A.row(0) * chi)(0) - rows.b(0), expected, 1e-12);
+  EXPECT_LT(rows.A.row(1).norm() + std::abs(rows.b(1)), 1e-15);
+}
+
+}  // namespace
+}  // namespace ahqp::tasks
