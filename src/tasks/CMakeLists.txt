@@ -13,7 +13,8 @@ set(_task_sources
   joint_limits_constraint.cpp
   cartesian_limits_constraint.cpp
   torque_limits_constraint.cpp
-  cartesian_half_space_constraint.cpp)
+  cartesian_half_space_constraint.cpp
+  yield_task.cpp)
 set(_task_deps Eigen3::Eigen)
 # The rows that read other frames need the robot model's implementation (branch `model`); until it
 # is merged the rest of the layer builds on its own.

@@ -8,6 +8,7 @@
 #include <ahqp/tasks/posture_task.hpp>
 #include <ahqp/tasks/regularisation_task.hpp>
 #include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/yield_task.hpp>
 
 #include <gtest/gtest.h>
 
@@ -162,6 +163,21 @@ TEST(PostureTask, RowsAreEquationThirteenWithGain) {
         context.dt * chi.head(7) - gain * context.dt * (q_ref - context.q);
     EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
   }
+}
+
+TEST(YieldTask, RowsRelaxTheJointReferenceTowardTheMeasuredJoints) {
+  std::mt19937 rng(18);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  const YieldTask task(4.0);
+  RowBuffers rows(task, layout);
+  rows.write(task, context);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  // q_d(t) − q_d(t−Δt) = K_y Δt (q_a − q_d(t−Δt)).
+  const Eigen::VectorXd expected =
+      context.dt * chi.head(7) - 4.0 * context.dt * (context.q - context.q_d_prev);
+  EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
 }
 
 TEST(RegularisationTask, RowsAreEquationElevenOnTheSelectedPart) {

@@ -1,0 +1,154 @@
+// The augmented HQP controller: the tick pipeline of DESIGN.md as named stages writing into
+// ControllerData, the compliance supervisor and the joint impedance law.
+#pragma once
+
+#include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/stack.hpp>
+#include <ahqp/controller/tick_status.hpp>
+#include <ahqp/robot/robot_model.hpp>
+#include <ahqp/solver/hlsp_settings.hpp>
+#include <ahqp/solver/hlsp_solver.hpp>
+#include <ahqp/tasks/tick_context.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace ahqp::controller {
+
+/// libfranka's joint impedance example gains (examples/joint_impedance_control.cpp), the defaults
+/// for a 7-joint arm: K_qp in N·m/rad, K_qd in N·m·s/rad.
+Eigen::VectorXd franka_joint_stiffness();
+Eigen::VectorXd franka_joint_damping();
+
+/// Structural settings (fixed at construction) and tunable ones (may change between ticks).
+struct ControllerSettings {
+  double dt = 1e-3;  ///< control period (s)
+  /// Controlled frame (robot frame id); -1 uses the model's tool frame.
+  int frame = -1;
+  Eigen::VectorXd K_qp;  ///< joint stiffness (n); empty: franka_joint_stiffness() when n = 7
+  Eigen::VectorXd K_qd;  ///< joint damping (n); empty: franka_joint_damping() when n = 7
+  /// A measured q more than this beyond its range (rad) is out of range.
+  double position_margin = 0.1;
+  /// A measured |q̇_i| above this multiple of q̇_max,i is out of range.
+  double velocity_factor = 2.0;
+  bool limit_torque = true;  ///< saturate τ to τ_max and its change to τ̇_max (counting both)
+  SupervisorSettings supervisor;
+  solver::HlspSettings solver;
+
+  /// Fills empty gains and checks everything for n joints.
+  ControllerError validate(int n);
+};
+
+/// Everything a tick writes. Sized at construction.
+struct ControllerData {
+  tasks::TickContext context;  ///< what the rows read (measured state, model, previous refs)
+
+  // References produced by this tick (the paper's q_d, q̇_d, x_d, ẋ_d).
+  Eigen::VectorXd q_d, dq_d, ddq_d;
+  Eigen::Isometry3d X_Wd = Eigen::Isometry3d::Identity();
+  tasks::Vector6d xdot_d = tasks::Vector6d::Zero();
+  Eigen::VectorXd chi;  ///< the (blended) solution χ
+
+  Eigen::VectorXd tau_unlimited;  ///< τ of (5) before saturation and rate limiting
+  Eigen::VectorXd tau;            ///< the command sent to the robot
+  double e_q = 0.0;               ///< ‖q − q_d‖∞ of this tick
+  Behaviour behaviour = Behaviour::kConstrained;
+
+  TickStatus status = TickStatus::kOk;
+  TickStatus fault = TickStatus::kOk;  ///< the fault that latched the safe state, or kOk
+  bool safe_state = false;
+  bool saturated = false, rate_limited = false;  ///< this tick
+
+  // Counters since reset().
+  long ticks = 0;
+  long tau_saturated_ticks = 0;
+  long rate_limited_ticks = 0;
+  long active_inequality_ticks = 0;  ///< ticks with an active inequality/bound in the hard level
+  long safe_state_entries = 0;
+  double t = 0.0;  ///< time since reset (s)
+
+  // Solver report of this tick.
+  solver::HlspStatus solver_status = solver::HlspStatus::kOptimal;
+  double solve_us = 0.0;  ///< sum over the problems solved this tick
+  int solver_iterations = 0;
+  bool in_transition = false;
+
+  // Internal (the last finite measurement and safe reference).
+  Eigen::VectorXd q_valid, dq_valid, q_d_safe, tau_prev, chi_other;
+};
+
+/// The controller. Only the constructor and reset() allocate; tick() never allocates, throws,
+/// locks or prints.
+class Controller {
+ public:
+  /// Takes the stack (finalised here). Throws std::invalid_argument for bad settings or a stack
+  /// whose layout does not match the model.
+  Controller(const robot::RobotModel& model, Stack stack, ControllerSettings settings = {});
+
+  /// Re-anchors at the measured state: q_d = q, q̇_d = 0, x_d = x_a, τ_prev = g(q); clears the safe
+  /// state, the transition and the supervisor. Call before the first tick. Never allocates.
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq);
+
+  /// One control tick from the measured q, q̇ (n each). Writes data(); returns data().status.
+  TickStatus tick(const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& dq);
+
+  /// Classical layout only: the externally planned x_d(t), ẋ_d(t) used by the next ticks.
+  ControllerError set_cartesian_reference(const Eigen::Isometry3d& X_Wd,
+                                          const tasks::Vector6d& xdot_d);
+
+  /// Sets the payload (enters g, H, m from the next tick: the gravity term of (5) and (19)).
+  robot::PayloadError set_payload(const robot::Payload& payload);
+
+  /// The tasks the supervisor fades out in the free behaviour (default: every TargetTask in the
+  /// stack) and the one it fades in (default: the stack's YieldTask, if any). Setup only.
+  void set_supervised_tasks(std::vector<int> target_tasks, int yield_task);
+
+  const ControllerData& data() const { return data_; }
+  Stack& stack() { return stack_; }
+  const Stack& stack() const { return stack_; }
+  ComplianceSupervisor& supervisor() { return supervisor_; }
+  const ComplianceSupervisor& supervisor() const { return supervisor_; }
+  ControllerSettings& settings() { return settings_; }
+  const ControllerSettings& settings() const { return settings_; }
+  const robot::RobotModel& model() const { return model_; }
+  const robot::RobotData& robot_data() const { return robot_data_; }
+  /// The problem of the placement in use, as assembled by the last tick.
+  const solver::HlspProblem& problem() const;
+  const solver::HlspResult& result() const;
+
+ private:
+  // The stages of one tick, in order (DESIGN.md).
+  bool update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& dq);
+  bool assemble();
+  bool solve();
+  void integrate_references();
+  void supervise();
+  void joint_impedance_stage();
+  void limit_output();
+
+  void enter_safe_state(TickStatus fault);
+  void safe_state_command();
+  void switch_behaviour(Behaviour to);
+
+  const robot::RobotModel& model_;
+  robot::RobotData robot_data_;
+  Stack stack_;
+  ControllerSettings settings_;
+  ComplianceSupervisor supervisor_;
+  std::vector<solver::HlspProblem> problems_;  // two: the placement in use and the requested one
+  std::vector<solver::HlspSolver> solvers_;
+  int slot_ = 0;  // index of the placement in use in problems_/solvers_
+  long placement_changes_seen_ = 0;
+  int frame_;
+  std::vector<int> target_tasks_;
+  int yield_task_ = -1;
+  ControllerData data_;
+  Eigen::Isometry3d X_Wd_classical_ = Eigen::Isometry3d::Identity();
+  tasks::Vector6d xdot_d_classical_ = tasks::Vector6d::Zero();
+};
+
+}  // namespace ahqp::controller

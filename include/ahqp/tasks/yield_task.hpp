@@ -1,0 +1,29 @@
+// The yielding task of the free behaviour: the joint reference follows the measured joints, so the
+// joint error accumulated against a steady push, hence the torque the person feels, decays.
+#pragma once
+
+#include <ahqp/tasks/task.hpp>
+
+namespace ahqp::tasks {
+
+/// [I Δt  0] χ = K_y Δt (q_a − q_d(t−Δt)), n rows: q_d relaxes toward the measured q with time
+/// constant 1/K_y. Not in the paper: with the CLIK (10) and the regularisation (11) alone the
+/// offset q − q_d built up in the constrained behaviour has no row that reduces it (the CLIK's
+/// feedback is on x_a, not on the kinematics of q_d), so the supervisor swaps the target task for
+/// this one (docs/controller.md).
+class YieldTask final : public Task {
+ public:
+  explicit YieldTask(double K_y = 5.0, std::string name = "yield")
+      : Task(std::move(name)), K_y_(K_y) {}
+
+  RowCounts row_counts(const VariableLayout& layout) const override;
+  void write(const TickContext& context, TaskRows& rows) const override;
+
+  double gain() const { return K_y_; }
+  void set_gain(double K_y) { K_y_ = K_y; }
+
+ private:
+  double K_y_;
+};
+
+}  // namespace ahqp::tasks

@@ -1,0 +1,385 @@
+#include <ahqp/controller/controller.hpp>
+#include <ahqp/controller/joint_impedance.hpp>
+#include <ahqp/tasks/so3.hpp>
+#include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/yield_task.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ahqp::controller {
+namespace {
+
+bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) { return v.allFinite(); }
+
+bool valid_gains(const Eigen::VectorXd& gains, int n) {
+  return gains.size() == n && gains.allFinite() && (gains.array() >= 0.0).all();
+}
+
+}  // namespace
+
+Eigen::VectorXd franka_joint_stiffness() {
+  Eigen::VectorXd K(7);
+  K << 600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0;
+  return K;
+}
+
+Eigen::VectorXd franka_joint_damping() {
+  Eigen::VectorXd D(7);
+  D << 50.0, 50.0, 50.0, 50.0, 30.0, 25.0, 15.0;
+  return D;
+}
+
+ControllerError ControllerSettings::validate(int n) {
+  if (K_qp.size() == 0 && n == 7) K_qp = franka_joint_stiffness();
+  if (K_qd.size() == 0 && n == 7) K_qd = franka_joint_damping();
+  if (K_qp.size() != n || K_qd.size() != n) return ControllerError::kSizeMismatch;
+  if (!valid_gains(K_qp, n) || !valid_gains(K_qd, n)) return ControllerError::kBadGain;
+  if (!(dt > 0.0) || !std::isfinite(dt) || !(position_margin >= 0.0) ||
+      !(velocity_factor >= 1.0) || !supervisor.valid() ||
+      solver.validate() != solver::HlspError::kNone) {
+    return ControllerError::kBadSettings;
+  }
+  return ControllerError::kNone;
+}
+
+Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSettings settings)
+    : model_(model),
+      robot_data_(model),
+      stack_(std::move(stack)),
+      settings_(std::move(settings)),
+      supervisor_(settings_.supervisor) {
+  const int n = model.num_joints();
+  const tasks::VariableLayout layout = stack_.layout();
+  if (layout.n != n || !layout.valid()) {
+    throw std::invalid_argument("controller: the stack's layout has n = " +
+                                std::to_string(layout.n) + ", the model " + model.name() +
+                                " has " + std::to_string(n) + " joints");
+  }
+  const ControllerError error = settings_.validate(n);
+  if (error != ControllerError::kNone) {
+    throw std::invalid_argument("controller settings: " + std::string(to_string(error)));
+  }
+  frame_ = settings_.frame >= 0 ? settings_.frame : model.tool_frame();
+  const solver::HlspCapacity capacity = stack_.capacity();
+  problems_.reserve(2);
+  solvers_.reserve(2);
+  for (int k = 0; k < 2; ++k) {
+    problems_.emplace_back(capacity);
+    solvers_.emplace_back(capacity, settings_.solver);
+  }
+  for (int id = 0; id < stack_.num_tasks(); ++id) {
+    if (dynamic_cast<tasks::TargetTask*>(&stack_.task(id)) != nullptr) target_tasks_.push_back(id);
+    if (dynamic_cast<tasks::YieldTask*>(&stack_.task(id)) != nullptr) yield_task_ = id;
+  }
+  data_.context = tasks::TickContext(layout);
+  data_.context.dt = settings_.dt;
+  data_.context.limits = &model.limits();
+  data_.context.model = &model_;
+  data_.context.data = &robot_data_;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  data_.q_d = data_.dq_d = data_.ddq_d = zero;
+  data_.tau = data_.tau_unlimited = data_.tau_prev = zero;
+  data_.q_valid = data_.dq_valid = data_.q_d_safe = zero;
+  data_.chi = Eigen::VectorXd::Zero(layout.num_variables());
+  data_.chi_other = data_.chi;
+  reset(model.home(), zero);
+}
+
+void Controller::set_supervised_tasks(std::vector<int> target_tasks, int yield_task) {
+  target_tasks_ = std::move(target_tasks);
+  yield_task_ = yield_task;
+}
+
+const solver::HlspProblem& Controller::problem() const {
+  return problems_[static_cast<std::size_t>(slot_)];
+}
+
+const solver::HlspResult& Controller::result() const {
+  return solvers_[static_cast<std::size_t>(slot_)].result();
+}
+
+robot::PayloadError Controller::set_payload(const robot::Payload& payload) {
+  return robot_data_.set_payload(payload);
+}
+
+ControllerError Controller::set_cartesian_reference(const Eigen::Isometry3d& X_Wd,
+                                                    const tasks::Vector6d& xdot_d) {
+  if (stack_.layout().augmented()) return ControllerError::kNotClassical;
+  X_Wd_classical_ = X_Wd;
+  xdot_d_classical_ = xdot_d;
+  return ControllerError::kNone;
+}
+
+void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  tasks::TickContext& c = data_.context;
+  robot::update(model_, robot_data_, q, dq);
+  c.q = q;
+  c.dq = dq;
+  c.X_Wa = robot::frame_pose(model_, robot_data_, frame_);
+  robot::frame_jacobian(model_, robot_data_, frame_, c.J);
+  c.H = robot::mass_matrix(robot_data_);
+  c.m = robot::bias(robot_data_);
+  c.g = robot::gravity(robot_data_);
+  c.q_d_prev = q;
+  c.dq_d_prev.setZero();
+  c.ddq_d_prev.setZero();
+  c.X_Wd_prev = c.X_Wa;
+  c.xdot_d_prev.setZero();
+  c.xddot_d_prev.setZero();
+  c.xdot_d_ref.setZero();
+  c.chi_prev.setZero();
+  X_Wd_classical_ = c.X_Wa;
+  xdot_d_classical_.setZero();
+
+  data_.q_d = q;
+  data_.dq_d.setZero();
+  data_.ddq_d.setZero();
+  data_.X_Wd = c.X_Wa;
+  data_.xdot_d.setZero();
+  data_.chi.setZero();
+  data_.tau = c.g;
+  data_.tau_unlimited = c.g;
+  data_.tau_prev = c.g;
+  data_.e_q = 0.0;
+  data_.q_valid = q;
+  data_.dq_valid = dq;
+  data_.q_d_safe = q;
+  data_.status = data_.fault = TickStatus::kOk;
+  data_.safe_state = data_.saturated = data_.rate_limited = false;
+  data_.ticks = data_.tau_saturated_ticks = data_.rate_limited_ticks = 0;
+  data_.active_inequality_ticks = data_.safe_state_entries = 0;
+  data_.t = 0.0;
+  stack_.finish_transition();
+  placement_changes_seen_ = stack_.placement_changes();
+  supervisor_.reset();
+  data_.behaviour = supervisor_.behaviour();
+  for (solver::HlspSolver& solver : solvers_) solver.reset_warm_start();
+}
+
+TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  ++data_.ticks;
+  data_.t += settings_.dt;
+  data_.saturated = data_.rate_limited = false;
+  data_.solve_us = 0.0;
+  data_.solver_iterations = 0;
+  data_.status = TickStatus::kOk;
+  if (data_.safe_state) {
+    // Keep the model current when the measurement is usable, then hold.
+    if (update_model(q, dq)) data_.status = TickStatus::kSafeStateHeld;
+    if (data_.status == TickStatus::kOk) data_.status = TickStatus::kSafeStateHeld;
+    safe_state_command();
+    return data_.status;
+  }
+  if (!update_model(q, dq)) {
+    enter_safe_state(data_.status);
+    return data_.status;
+  }
+  stack_.advance(data_.context);
+  if (!assemble() || !solve()) {
+    enter_safe_state(TickStatus::kSolverFailed);
+    return data_.status;
+  }
+  integrate_references();
+  if (data_.status == TickStatus::kNonFiniteCommand) {
+    enter_safe_state(data_.status);
+    return data_.status;
+  }
+  supervise();
+  joint_impedance_stage();
+  limit_output();
+  if (data_.status == TickStatus::kNonFiniteCommand) enter_safe_state(data_.status);
+  return data_.status;
+}
+
+bool Controller::update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  const robot::JointLimits& limits = model_.limits();
+  if (!all_finite(q) || !all_finite(dq)) {
+    data_.status = TickStatus::kNonFiniteMeasurement;
+    return false;
+  }
+  const double margin = settings_.position_margin;
+  if ((q.array() < limits.q_min.array() - margin).any() ||
+      (q.array() > limits.q_max.array() + margin).any() ||
+      (dq.array().abs() > settings_.velocity_factor * limits.dq_max.array()).any()) {
+    data_.status = TickStatus::kMeasurementOutOfRange;
+    return false;
+  }
+  tasks::TickContext& c = data_.context;
+  robot::update(model_, robot_data_, q, dq);
+  c.q = q;
+  c.dq = dq;
+  data_.q_valid = q;
+  data_.dq_valid = dq;
+  c.X_Wa = robot::frame_pose(model_, robot_data_, frame_);
+  robot::frame_jacobian(model_, robot_data_, frame_, c.J);
+  c.H = robot::mass_matrix(robot_data_);
+  c.m = robot::bias(robot_data_);
+  c.g = robot::gravity(robot_data_);
+  if (!stack_.layout().augmented()) {
+    c.X_Wd_prev = X_Wd_classical_;
+    c.xdot_d_ref = xdot_d_classical_;
+  }
+  return true;
+}
+
+bool Controller::assemble() {
+  if (stack_.placement_changes() != placement_changes_seen_) {
+    // The requested placement, solved in the other slot during the transition, is now in use.
+    placement_changes_seen_ = stack_.placement_changes();
+    slot_ = 1 - slot_;
+  }
+  const auto slot = static_cast<std::size_t>(slot_);
+  if (stack_.assemble(data_.context, false, problems_[slot]) != solver::HlspError::kNone) {
+    return false;
+  }
+  data_.in_transition = stack_.in_transition();
+  if (data_.in_transition &&
+      stack_.assemble(data_.context, true, problems_[1 - slot]) != solver::HlspError::kNone) {
+    return false;
+  }
+  return true;
+}
+
+bool Controller::solve() {
+  const auto slot = static_cast<std::size_t>(slot_);
+  const solver::HlspResult& result = solvers_[slot].solve(problems_[slot]);
+  data_.solver_status = result.status;
+  data_.solve_us += result.solve_us;
+  data_.solver_iterations += result.iterations;
+  if (result.status == solver::HlspStatus::kInvalidInput) return false;
+  if (result.num_levels > 0 && result.levels[0].active_rows > 0) ++data_.active_inequality_ticks;
+  data_.chi = result.x;
+  if (data_.in_transition) {
+    const solver::HlspResult& other = solvers_[1 - slot].solve(problems_[1 - slot]);
+    data_.solve_us += other.solve_us;
+    data_.solver_iterations += other.iterations;
+    if (other.status == solver::HlspStatus::kInvalidInput) return false;
+    if (other.status != solver::HlspStatus::kOptimal) data_.solver_status = other.status;
+    const double s = stack_.blend();
+    data_.chi_other = other.x;
+    data_.chi *= 1.0 - s;
+    data_.chi += s * data_.chi_other;
+  }
+  if (data_.solver_status == solver::HlspStatus::kIterationLimit) {
+    data_.status = TickStatus::kSolverIterationLimit;
+  }
+  return true;
+}
+
+void Controller::integrate_references() {
+  tasks::TickContext& c = data_.context;
+  const tasks::VariableLayout& layout = stack_.layout();
+  const double dt = settings_.dt;
+  data_.dq_d = data_.chi.head(layout.n);
+  data_.ddq_d = (data_.dq_d - c.dq_d_prev) / dt;
+  data_.q_d = c.q_d_prev + data_.dq_d * dt;
+  if (layout.augmented()) {
+    data_.xdot_d.setZero();
+    data_.xdot_d.head(layout.m) = data_.chi.tail(layout.m);
+    data_.X_Wd = tasks::integrate_pose(c.X_Wd_prev, data_.xdot_d, dt);
+  } else {
+    data_.xdot_d = xdot_d_classical_;
+    data_.X_Wd = X_Wd_classical_;
+  }
+  if (!data_.q_d.allFinite() || !data_.dq_d.allFinite() || !data_.xdot_d.allFinite() ||
+      !data_.X_Wd.matrix().allFinite()) {
+    data_.status = TickStatus::kNonFiniteCommand;
+    return;
+  }
+  // What the next tick's rows read as "t − Δt".
+  c.ddq_d_prev = data_.ddq_d;
+  c.dq_d_prev = data_.dq_d;
+  c.q_d_prev = data_.q_d;
+  c.xddot_d_prev = (data_.xdot_d - c.xdot_d_prev) / dt;
+  c.xdot_d_prev = data_.xdot_d;
+  if (layout.augmented()) c.X_Wd_prev = data_.X_Wd;
+  c.chi_prev = data_.chi;
+}
+
+void Controller::supervise() {
+  data_.e_q = (data_.context.q - data_.q_d).cwiseAbs().maxCoeff();
+  if (supervisor_.update(data_.t, settings_.dt, data_.e_q)) switch_behaviour(supervisor_.behaviour());
+  data_.behaviour = supervisor_.behaviour();
+}
+
+void Controller::switch_behaviour(Behaviour to) {
+  for (int id : target_tasks_) {
+    if (to == Behaviour::kFree) {
+      stack_.deactivate(id);
+    } else {
+      // The new equilibrium is where x_d is now.
+      static_cast<tasks::TargetTask&>(stack_.task(id)).reset_target(data_.X_Wd);
+      stack_.activate(id);
+    }
+  }
+  if (yield_task_ >= 0) {
+    if (to == Behaviour::kFree) {
+      stack_.activate(yield_task_);
+    } else {
+      stack_.deactivate(yield_task_);
+    }
+  }
+}
+
+void Controller::joint_impedance_stage() {
+  const tasks::TickContext& c = data_.context;
+  joint_impedance(settings_.K_qp, settings_.K_qd, data_.q_d, data_.dq_d, c.q, c.dq, c.g,
+                  data_.tau_unlimited);
+}
+
+void Controller::limit_output() {
+  if (!data_.tau_unlimited.allFinite()) {
+    data_.status = TickStatus::kNonFiniteCommand;
+    return;
+  }
+  if (settings_.limit_torque) {
+    const robot::JointLimits& limits = model_.limits();
+    const TorqueLimiting limiting = limit_torque(data_.tau_unlimited, data_.tau_prev,
+                                                 limits.tau_max, limits.dtau_max, settings_.dt,
+                                                 data_.tau);
+    data_.saturated = limiting.saturated;
+    data_.rate_limited = limiting.rate_limited;
+    data_.tau_saturated_ticks += limiting.saturated ? 1 : 0;
+    data_.rate_limited_ticks += limiting.rate_limited ? 1 : 0;
+  } else {
+    data_.tau = data_.tau_unlimited;
+  }
+  data_.tau_prev = data_.tau;
+}
+
+void Controller::enter_safe_state(TickStatus fault) {
+  data_.status = fault;
+  data_.fault = fault;
+  data_.safe_state = true;
+  ++data_.safe_state_entries;
+  // The last safe reference: the q_d of the last tick that completed.
+  data_.q_d_safe = data_.context.q_d_prev;
+  if (!data_.q_d_safe.allFinite()) data_.q_d_safe = data_.q_valid;
+  safe_state_command();
+}
+
+void Controller::safe_state_command() {
+  const robot::JointLimits& limits = model_.limits();
+  data_.q_d = data_.q_d_safe;
+  data_.dq_d.setZero();
+  data_.ddq_d.setZero();
+  data_.xdot_d.setZero();
+  const tasks::TickContext& c = data_.context;
+  data_.e_q = (data_.q_valid - data_.q_d).cwiseAbs().maxCoeff();
+  joint_impedance(settings_.K_qp, settings_.K_qd, data_.q_d, data_.dq_d, data_.q_valid,
+                  data_.dq_valid, c.g, data_.tau_unlimited);
+  const TorqueLimiting limiting = limit_torque(data_.tau_unlimited, data_.tau_prev, limits.tau_max,
+                                               limits.dtau_max, settings_.dt, data_.tau);
+  data_.saturated = limiting.saturated;
+  data_.rate_limited = limiting.rate_limited;
+  data_.tau_saturated_ticks += limiting.saturated ? 1 : 0;
+  data_.rate_limited_ticks += limiting.rate_limited ? 1 : 0;
+  data_.tau_prev = data_.tau;
+}
+
+}  // namespace ahqp::controller
