@@ -99,8 +99,11 @@ class HlspProblem {
   HlspLevel& level(int k) { return levels_[static_cast<std::size_t>(k)]; }
   const HlspLevel& level(int k) const { return levels_[static_cast<std::size_t>(k)]; }
 
-  /// Checks sizes, finiteness, lower <= upper and bound indices. Never allocates.
-  HlspError validate() const;
+  /// Checks sizes, finiteness, lower <= upper and bound indices of the used levels. On error,
+  /// `*invalid_level` (when given) names the first bad level. Never allocates.
+  HlspError validate(int* invalid_level = nullptr) const;
+  /// The same checks for level k alone.
+  HlspError validate_level(int k) const;
 
   const HlspCapacity& capacity() const { return capacity_; }
 

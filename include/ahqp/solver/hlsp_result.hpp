@@ -25,8 +25,8 @@ struct HlspResult {
   Eigen::VectorXd x;                   ///< the solution (n); never NaN
   std::vector<LevelReport> levels;     ///< one per level used by the solve
   int num_levels = 0;
-  int iterations = 0;                  ///< total over the levels
-  double solve_us = 0.0;               ///< wall time of the solve in microseconds
+  int iterations = 0;     ///< total over the levels
+  double solve_us = 0.0;  ///< wall time of the solve in microseconds
 };
 
 }  // namespace ahqp::solver

@@ -11,8 +11,13 @@ struct HlspSettings {
   int max_iterations = 500;
   /// Relative threshold below which a pivot counts as zero in the rank decisions.
   double rank_tolerance = 1e-12;
-  /// Tolerance on primal feasibility of inequality rows (relative to the row's scale).
-  double feasibility_tolerance = 1e-12;
+  /// Tolerance on primal feasibility of inequality rows, relative to the row's scale
+  /// ‖row‖·max(1, ‖x‖∞) + |bound|. A row of a solved level whose violation is below it counts as
+  /// satisfied (kept as an inequality for the lower levels), above it as violated (fixed).
+  double feasibility_tolerance = 1e-10;
+  /// A Lagrange multiplier of the wrong sign is taken as zero when its force ‖row‖·|λ| is below
+  /// this fraction of the level's current residual forces Σ|r_i|·‖row_i‖.
+  double dual_tolerance = 1e-9;
   /// Start from the active set of the previous solve (consecutive control ticks differ little).
   bool warm_start = true;
 

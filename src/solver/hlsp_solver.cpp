@@ -1,0 +1,682 @@
+// Hierarchical active-set solver with a nullspace basis shared across levels (docs/solver.md).
+#include <ahqp/solver/hlsp_solver.hpp>
+
+#include "hlsp_workspace.hpp"
+#include "householder_qr.hpp"
+
+#include <Eigen/Householder>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace ahqp::solver {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Multiplier noise floor, relative to the largest gradient the level's data can produce.
+constexpr double kRoundingMultiplier = 1e-14;
+
+int total_rows(const LevelCapacity& c) {
+  return c.max_inequalities + c.max_bounds;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Setup: the only place that allocates.
+
+HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
+    : num_variables_(capacity.num_variables),
+      max_levels_(static_cast<int>(capacity.levels.size())),
+      capacity_(capacity.levels) {
+  const int n = num_variables_;
+  level_offset_.assign(static_cast<std::size_t>(max_levels_) + 1, 0);
+  int largest_level = 0;
+  int largest_ls = 0;
+  for (int k = 0; k < max_levels_; ++k) {
+    const LevelCapacity& c = capacity.levels[static_cast<std::size_t>(k)];
+    level_offset_[k + 1] = level_offset_[k] + total_rows(c);
+    largest_level = std::max(largest_level, c.max_equalities + total_rows(c));
+    largest_ls = std::max(largest_ls, c.max_equalities + total_rows(c) + n);
+  }
+  total_rows_ = level_offset_[max_levels_];
+  const auto rows = static_cast<std::size_t>(total_rows_);
+  row_level_.assign(rows, 0);
+  row_local_.assign(rows, 0);
+  row_is_bound_.assign(rows, 0);
+  for (int k = 0; k < max_levels_; ++k) {
+    const LevelCapacity& c = capacity.levels[static_cast<std::size_t>(k)];
+    for (int i = 0; i < total_rows(c); ++i) {
+      const int id = level_offset_[k] + i;
+      row_level_[id] = k;
+      row_is_bound_[id] = i >= c.max_inequalities ? 1 : 0;
+      row_local_[id] = i >= c.max_inequalities ? i - c.max_inequalities : i;
+    }
+  }
+  row_used_.assign(rows, 0);
+  row_fixed_.assign(rows, 0);
+  row_equal_.assign(rows, 0);
+  row_lower_.setZero(total_rows_);
+  row_upper_.setZero(total_rows_);
+  row_norm_.setOnes(total_rows_);
+  side_.assign(rows, 0);
+  warm_side_.assign(rows * static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
+  warm_valid_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
+  hard_ids_.assign(rows + 1, 0);
+  soft_ids_.assign(rows + 1, 0);
+  active_hard_.assign(rows + 1, 0);
+  saved_ids_.assign(rows + 1, 0);
+  saved_sides_.assign(rows + 1, 0);
+  fixed_ids_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
+
+  for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
+    v->setZero(n);
+  rhs_.setZero(largest_ls);
+  res_.setZero(largest_ls);
+  work_.setZero(std::max(largest_ls, n) + n + 1);
+  basis_.setIdentity(n, n);
+  hard_qr_.setZero(n, n);
+  hard_tau_.setZero(n);
+  rotated_.setZero(n, n);
+  ls_.setZero(largest_ls, n);
+  ls_copy_.setZero(largest_ls, n);
+  ls_tau_.setZero(n);
+  ls_weight_.setOnes(n);
+  ls_perm_.assign(static_cast<std::size_t>(n) + 1, 0);
+  fix_qr_.setZero(n, largest_level);
+  fix_tau_.setZero(std::max(largest_level, 1));
+  fix_weight_.setOnes(std::max(largest_level, 1));
+  fix_perm_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
+}
+
+void HlspWorkspace::reset_warm_start() {
+  std::fill(warm_valid_.begin(), warm_valid_.end(), 0);
+}
+
+bool HlspWorkspace::fits(const HlspProblem& problem) const {
+  if (problem.num_variables() != num_variables_ || problem.num_levels() > max_levels_) return false;
+  for (int k = 0; k < problem.num_levels(); ++k) {
+    const HlspLevel& lv = problem.level(k);
+    const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+    if (lv.num_equalities() > c.max_equalities || lv.num_inequalities() > c.max_inequalities ||
+        lv.num_bounds() > c.max_bounds) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Row access. A row id is a general row of C or a bound row of its level.
+
+double HlspWorkspace::row_dot(int id, const Eigen::VectorXd& v) const {
+  const HlspLevel& lv = problem_->level(row_level_[id]);
+  const int i = row_local_[id];
+  if (row_is_bound_[id] != 0) return lv.bound_coefficient()(i) * v(lv.bound_index()(i));
+  return lv.C().row(i).dot(v);
+}
+
+void HlspWorkspace::row_project(int id, const Eigen::MatrixXd& basis, int first_column, int columns,
+                                double* out, int out_stride) const {
+  const HlspLevel& lv = problem_->level(row_level_[id]);
+  const int i = row_local_[id];
+  Eigen::Map<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> target(out, columns,
+                                                                 Eigen::InnerStride<>(out_stride));
+  if (row_is_bound_[id] != 0) {
+    target =
+        lv.bound_coefficient()(i) * basis.row(lv.bound_index()(i)).segment(first_column, columns);
+  } else {
+    target.noalias() = lv.C().row(i) * basis.middleCols(first_column, columns);
+  }
+}
+
+void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
+  const HlspLevel& lv = problem_->level(row_level_[id]);
+  const int i = row_local_[id];
+  if (row_is_bound_[id] != 0) {
+    v(lv.bound_index()(i)) += scale * lv.bound_coefficient()(i);
+  } else {
+    v.noalias() += scale * lv.C().row(i).transpose();
+  }
+}
+
+double HlspWorkspace::row_scale(int id, double x_scale) const {
+  double bound = 0.0;
+  if (std::isfinite(row_lower_(id))) bound = std::abs(row_lower_(id));
+  if (std::isfinite(row_upper_(id))) bound = std::max(bound, std::abs(row_upper_(id)));
+  return row_norm_(id) * x_scale + bound;
+}
+
+double HlspWorkspace::row_violation(int id, double value) const {
+  if (value < row_lower_(id)) return row_lower_(id) - value;
+  if (value > row_upper_(id)) return value - row_upper_(id);
+  return 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The solve: level by level; each level is a convex QP over the set its predecessors left.
+
+void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
+                          HlspResult& result) {
+  problem_ = &problem;
+  settings_ = &settings;
+  const int n = num_variables_;
+  const int num_levels = problem.num_levels();
+
+  std::fill(row_used_.begin(), row_used_.end(), 0);
+  for (int k = 0; k < num_levels; ++k) {
+    const HlspLevel& lv = problem.level(k);
+    const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+    for (int i = 0; i < lv.num_inequalities(); ++i) {
+      const int id = level_offset_[k] + i;
+      row_used_[id] = 1;
+      row_lower_(id) = lv.lower()(i);
+      row_upper_(id) = lv.upper()(i);
+      row_norm_(id) = std::max(lv.C().row(i).norm(), std::numeric_limits<double>::min());
+    }
+    for (int i = 0; i < lv.num_bounds(); ++i) {
+      const int id = level_offset_[k] + c.max_inequalities + i;
+      const double a = lv.bound_coefficient()(i);
+      double lo = lv.bound_lower()(i);
+      double up = lv.bound_upper()(i);
+      row_used_[id] = 1;
+      row_lower_(id) = lo;
+      row_upper_(id) = up;
+      row_norm_(id) = std::abs(a);
+    }
+  }
+  for (int id = 0; id < total_rows_; ++id) {
+    row_fixed_[id] = 0;
+    side_[id] = 0;
+    row_equal_[id] = row_used_[id] != 0 && row_lower_(id) == row_upper_(id) ? 1 : 0;
+  }
+
+  x_.setZero();
+  basis_.setIdentity();
+  free_ = n;
+  num_active_hard_ = 0;
+  iterations_left_ = settings.max_iterations;
+  result.status = HlspStatus::kOptimal;
+  result.num_levels = num_levels;
+  result.iterations = 0;
+
+  int solved = 0;
+  for (int k = 0; k < num_levels; ++k) {
+    LevelReport& report = result.levels[static_cast<std::size_t>(k)];
+    const int before = iterations_left_;
+    const bool complete = solve_level(k);
+    report.iterations = before - iterations_left_;
+    result.iterations += report.iterations;
+    if (!x_.allFinite()) x_ = x_start_;  // defensive: never hand out NaN
+    if (!complete) {
+      result.status = HlspStatus::kIterationLimit;
+      break;
+    }
+    finish_level(k, report);
+    solved = k + 1;
+  }
+  for (int k = 0; k < num_levels; ++k) {
+    LevelReport& report = result.levels[static_cast<std::size_t>(k)];
+    report.violation = level_violation(k);
+    if (k >= solved) {
+      report.active_rows = 0;
+      report.rank = 0;
+      if (k > solved) report.iterations = 0;
+    }
+  }
+  result.x = x_;
+}
+
+double HlspWorkspace::level_violation(int k) const {
+  const HlspLevel& lv = problem_->level(k);
+  double sum = 0.0;
+  for (int i = 0; i < lv.num_equalities(); ++i) {
+    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
+    sum += r * r;
+  }
+  const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+  auto add = [&](int id) {
+    const double v = row_violation(id, row_dot(id, x_));
+    sum += v * v;
+  };
+  for (int i = 0; i < lv.num_inequalities(); ++i) add(level_offset_[k] + i);
+  for (int i = 0; i < lv.num_bounds(); ++i) add(level_offset_[k] + c.max_inequalities + i);
+  return std::sqrt(sum);
+}
+
+void HlspWorkspace::prepare_level(int k) {
+  level_ = k;
+  damping_ = problem_->level(k).damping;
+  num_hard_ = 0;
+  for (int id = 0; id < level_offset_[k]; ++id) {
+    if (row_used_[id] != 0 && row_fixed_[id] == 0) hard_ids_[num_hard_++] = id;
+  }
+  num_soft_ = 0;
+  for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
+    if (row_used_[id] != 0) {
+      soft_ids_[num_soft_++] = id;
+      side_[id] = row_equal_[id] != 0 ? 1 : 0;
+    }
+  }
+  x_start_ = x_;
+  x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
+  factor_valid_ = false;
+}
+
+void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, int count) {
+  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
+  num_active_hard_ = 0;
+  for (int j = 0; j < count; ++j) {
+    active_hard_[num_active_hard_++] = ids[j];
+    side_[ids[j]] = sides[j];
+  }
+  factor_valid_ = false;
+}
+
+// Tries the previous tick's final working set of this level: solve the equality-constrained
+// problem it defines and keep its minimiser when it respects every other hard row.
+bool HlspWorkspace::try_warm_jump(int k) {
+  const signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
+  for (int j = 0; j < num_active_hard_; ++j) {
+    saved_ids_[j] = active_hard_[j];
+    saved_sides_[j] = side_[active_hard_[j]];
+  }
+  const int saved_count = num_active_hard_;
+  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
+  num_active_hard_ = 0;
+  for (int j = 0; j < num_hard_; ++j) {
+    const int id = hard_ids_[j];
+    const signed char s = warm[id];
+    if (s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id))) {
+      active_hard_[num_active_hard_++] = id;
+      side_[id] = s;
+    }
+  }
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (row_equal_[id] != 0) continue;
+    const signed char s = warm[id];
+    side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
+  }
+  factor_valid_ = false;
+  factorize();
+  compute_step();
+  x_trial_ = x_ + p_;
+  bool feasible = x_trial_.allFinite();
+  for (int j = 0; feasible && j < num_hard_; ++j) {
+    const int id = hard_ids_[j];
+    if (side_[id] != 0) continue;
+    const double v = row_violation(id, row_dot(id, x_trial_));
+    if (v > settings_->feasibility_tolerance * row_scale(id, x_scale_)) feasible = false;
+  }
+  if (feasible) {
+    x_ = x_trial_;
+    return true;
+  }
+  // Back to the cold start: the rows active at the end of the previous level.
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    side_[id] = row_equal_[id] != 0 ? 1 : 0;
+  }
+  set_hard_active(saved_ids_.data(), saved_sides_.data(), saved_count);
+  return false;
+}
+
+// A soft row outside its interval is put in the working set on that side: its slack absorbs the
+// difference, so the point stays feasible for the level's QP in (x, w).
+void HlspWorkspace::activate_violated_soft() {
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] != 0) continue;
+    const double value = row_dot(id, x_);
+    const double tol = settings_->feasibility_tolerance * row_scale(id, x_scale_);
+    if (value > row_upper_(id) + tol) {
+      side_[id] = 1;
+      factor_valid_ = false;
+    } else if (value < row_lower_(id) - tol) {
+      side_[id] = -1;
+      factor_valid_ = false;
+    }
+  }
+}
+
+bool HlspWorkspace::solve_level(int k) {
+  prepare_level(k);
+  if (free_ == 0) return true;
+  if (settings_->warm_start && warm_valid_[k] != 0) try_warm_jump(k);
+  activate_violated_soft();
+  for (;;) {
+    if (!factor_valid_) factorize();
+    compute_step();
+    double alpha = 1.0;
+    const int blocking = line_search(alpha);
+    if (blocking >= 0) {
+      x_.noalias() += alpha * p_;
+      side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
+      if (row_level_[blocking] < k) active_hard_[num_active_hard_++] = blocking;
+      factor_valid_ = false;
+    } else {
+      x_ += p_;
+      const int release = worst_multiplier();
+      if (release < 0) return true;
+      if (row_level_[release] < k) {
+        int w = 0;
+        for (int j = 0; j < num_active_hard_; ++j) {
+          if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+        }
+        num_active_hard_ = w;
+      }
+      side_[release] = 0;
+      factor_valid_ = false;
+    }
+    if (--iterations_left_ <= 0) return false;
+  }
+}
+
+// Factorises the working set: hard rows (QR of their projection on the free basis) and the
+// least-squares rows of the level in what remains free.
+void HlspWorkspace::factorize() {
+  const HlspLevel& lv = problem_->level(level_);
+  const int d = free_;
+  double* work = work_.data();
+  const double rank_tol = settings_->rank_tolerance;
+  int r = 0;
+  int kept = 0;
+  for (int j = 0; j < num_active_hard_; ++j) {
+    const int id = active_hard_[j];
+    if (r >= d) {
+      side_[id] = 0;
+      continue;
+    }
+    row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
+    auto col = hard_qr_.col(r).head(d);
+    if (side_[id] < 0) col = -col;
+    for (int i = 0; i < r; ++i) {
+      col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
+                                                      hard_tau_(i), work);
+    }
+    if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
+      side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
+      continue;
+    }
+    double beta = 0.0;
+    col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
+    hard_qr_(r, r) = beta;
+    active_hard_[kept++] = id;
+    ++r;
+  }
+  num_active_hard_ = kept;
+  num_hard_rank_ = r;
+  rotated_.leftCols(d) = basis_.leftCols(d);
+  detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
+
+  const int free_cols = d - r;
+  const int ne = lv.num_equalities();
+  double max_norm = damping_;
+  int m = 0;
+  if (free_cols > 0) {
+    if (ne > 0) {
+      ls_.topLeftCorner(ne, free_cols).noalias() = lv.A() * rotated_.middleCols(r, free_cols);
+      for (int i = 0; i < ne; ++i) max_norm = std::max(max_norm, lv.A().row(i).norm());
+    }
+    m = ne;
+    for (int j = 0; j < num_soft_; ++j) {
+      const int id = soft_ids_[j];
+      if (side_[id] == 0) continue;
+      row_project(id, rotated_, r, free_cols, ls_.row(m).data(), static_cast<int>(ls_.rows()));
+      max_norm = std::max(max_norm, row_norm_(id));
+      ++m;
+    }
+    if (damping_ > 0.0) {
+      ls_.block(m, 0, free_cols, free_cols).setIdentity();
+      ls_.block(m, 0, free_cols, free_cols) *= damping_;
+      m += free_cols;
+    }
+  }
+  ls_rows_ = m;
+  ls_rank_ = 0;
+  if (m > 0 && free_cols > 0) {
+    ls_copy_.topLeftCorner(m, free_cols) = ls_.topLeftCorner(m, free_cols);
+    ls_weight_.head(free_cols).setOnes();
+    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
+                                  ls_weight_.data(), rank_tol * max_norm, work);
+  }
+  factor_valid_ = true;
+}
+
+void HlspWorkspace::solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z) {
+  const int free_cols = free_ - num_hard_rank_;
+  z.head(free_cols).setZero();
+  if (ls_rank_ == 0) return;
+  detail::apply_qt(ls_, ls_rows_, ls_rank_, ls_tau_.data(), rhs.head(ls_rows_), work_.data());
+  auto u = rhs.head(ls_rank_);
+  ls_.topLeftCorner(ls_rank_, ls_rank_).triangularView<Eigen::Upper>().solveInPlace(u);
+  for (int j = 0; j < ls_rank_; ++j) z(ls_perm_[j]) = u(j);
+}
+
+// p_ ← the step from x_ to the minimiser of the level's objective on the working set.
+void HlspWorkspace::compute_step() {
+  const HlspLevel& lv = problem_->level(level_);
+  const int d = free_;
+  const int h = num_hard_rank_;
+  const int free_cols = d - h;
+  // Hard rows onto their bounds: Rᵀ y = t.
+  for (int j = 0; j < h; ++j) {
+    const int id = active_hard_[j];
+    const double s = side_[id];
+    double t = s * (active_bound(id) - row_dot(id, x_));
+    for (int i = 0; i < j; ++i) t -= hard_qr_(i, j) * y_(i);
+    y_(j) = t / hard_qr_(j, j);
+  }
+  p0_.noalias() = rotated_.leftCols(h) * y_.head(h);
+  xp_ = x_ + p0_;
+  if (free_cols == 0 || ls_rows_ == 0) {
+    p_ = p0_;
+    return;
+  }
+  const int ne = lv.num_equalities();
+  int m = 0;
+  if (ne > 0) {
+    rhs_.head(ne) = lv.b();
+    rhs_.head(ne).noalias() -= lv.A() * xp_;
+  }
+  m = ne;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] == 0) continue;
+    rhs_(m++) = active_bound(id) - row_dot(id, xp_);
+  }
+  if (damping_ > 0.0) {
+    g_ = xp_ - x_start_;
+    rhs_.segment(m, free_cols).noalias() =
+        -damping_ * (rotated_.middleCols(h, free_cols).transpose() * g_);
+    m += free_cols;
+  }
+  res_.head(m) = rhs_.head(m);
+  solve_least_squares(rhs_, z_);
+  // One step of iterative refinement on the least-squares system.
+  res_.head(m).noalias() -= ls_copy_.topLeftCorner(m, free_cols) * z_.head(free_cols);
+  solve_least_squares(res_, dz_);
+  z_.head(free_cols) += dz_.head(free_cols);
+  p_ = p0_;
+  p_.noalias() += rotated_.middleCols(h, free_cols) * z_.head(free_cols);
+}
+
+// Largest step in [0, 1] along p_ keeping every inactive hard and soft row inside its interval;
+// returns the blocking row or -1 for a full step.
+int HlspWorkspace::line_search(double& alpha) const {
+  alpha = 1.0;
+  int blocking = -1;
+  const double p_norm = p_.norm();
+  if (p_norm <= 1e-15 * x_scale_) return -1;  // a rounding-size step cannot leave any interval
+  const double rank_tol = settings_->rank_tolerance;
+  auto check = [&](int id) {
+    if (side_[id] != 0) return;
+    const double rate = row_dot(id, p_);
+    if (std::abs(rate) <= rank_tol * row_norm_(id) * p_norm) return;
+    const double bound = rate > 0.0 ? row_upper_(id) : row_lower_(id);
+    if (!std::isfinite(bound)) return;
+    const double step = std::max(0.0, (bound - row_dot(id, x_)) / rate);
+    if (step < alpha) {
+      alpha = step;
+      blocking = id;
+    }
+  };
+  for (int j = 0; j < num_hard_; ++j) check(hard_ids_[j]);
+  for (int j = 0; j < num_soft_; ++j) check(soft_ids_[j]);
+  return blocking;
+}
+
+// The working-set row whose multiplier has the most negative sign (as a force ‖row‖·λ), or -1
+// when the point is optimal. A soft row's multiplier is its own residual.
+int HlspWorkspace::worst_multiplier() {
+  const HlspLevel& lv = problem_->level(level_);
+  const int d = free_;
+  const int h = num_hard_rank_;
+  // Gradient of ½‖residuals‖² + ½ρ²‖x − x_start‖².
+  // Multipliers below dual_tolerance times the gradient the data can produce (‖row‖ times the
+  // row's scale) are rounding noise, not a reason to release a row.
+  g_ = damping_ * damping_ * (x_ - x_start_);
+  double scale = damping_ * damping_ * x_scale_;
+  double force_scale = damping_ * damping_ * (x_ - x_start_).norm();
+  for (int i = 0; i < lv.num_equalities(); ++i) {
+    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
+    g_.noalias() += r * lv.A().row(i).transpose();
+    const double norm = lv.A().row(i).norm();
+    scale = std::max(scale, norm * (norm * x_scale_ + std::abs(lv.b()(i))));
+    force_scale += std::abs(r) * norm;
+  }
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] == 0) continue;
+    const double w = row_dot(id, x_) - active_bound(id);
+    row_axpy(id, w, g_);
+    scale = std::max(scale, row_norm_(id) * row_scale(id, x_scale_));
+    force_scale += std::abs(w) * row_norm_(id);
+  }
+  const double threshold = -(settings_->dual_tolerance * force_scale + kRoundingMultiplier * scale);
+  int worst = -1;
+  double worst_force = threshold;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] == 0 || row_equal_[id] != 0) continue;
+    const double force = side_[id] * (row_dot(id, x_) - active_bound(id)) * row_norm_(id);
+    if (force < worst_force) {
+      worst_force = force;
+      worst = id;
+    }
+  }
+  if (h == 0) return worst;
+  gz_.head(d).noalias() = basis_.leftCols(d).transpose() * g_;
+  detail::apply_qt(hard_qr_, d, h, hard_tau_.data(), gz_.head(d), work_.data());
+  auto lambda = gz_.head(h);
+  lambda = -lambda;
+  hard_qr_.topLeftCorner(h, h).triangularView<Eigen::Upper>().solveInPlace(lambda);
+  for (int j = 0; j < h; ++j) {
+    const int id = active_hard_[j];
+    if (row_equal_[id] != 0) continue;
+    const double force = lambda(j) * row_norm_(id);
+    if (force < worst_force) {
+      worst_force = force;
+      worst = id;
+    }
+  }
+  return worst;
+}
+
+// Records the level's outcome and restricts the lower levels to the set that keeps it: its
+// equality rows and violated rows are fixed (removed from the free basis), its satisfied rows
+// become hard inequalities, those at a bound enter the next level's working set.
+void HlspWorkspace::finish_level(int k, LevelReport& report) {
+  const HlspLevel& lv = problem_->level(k);
+  signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
+  for (int j = 0; j < num_hard_; ++j) warm[hard_ids_[j]] = side_[hard_ids_[j]];
+  for (int j = 0; j < num_soft_; ++j) warm[soft_ids_[j]] = side_[soft_ids_[j]];
+  warm_valid_[k] = 1;
+
+  int count = 0;
+  for (int i = 0; i < lv.num_equalities(); ++i) fixed_ids_[count++] = -1 - i;
+  int active = 0;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    const double violation = row_violation(id, row_dot(id, x_));
+    const bool violated = violation > settings_->feasibility_tolerance * row_scale(id, x_scale_);
+    if (side_[id] != 0 || violated) ++active;
+    if (violated || row_equal_[id] != 0) {
+      fixed_ids_[count++] = id;
+      row_fixed_[id] = 1;
+      side_[id] = 0;
+    } else if (side_[id] != 0) {
+      active_hard_[num_active_hard_++] = id;
+    }
+  }
+  report.active_rows = active;
+  const int before = free_;
+  fix_rows_in_basis(count);
+  report.rank = before - free_;
+}
+
+void HlspWorkspace::fix_rows_in_basis(int count) {
+  const int d = free_;
+  if (count == 0 || d == 0) return;
+  const HlspLevel& lv = problem_->level(level_);
+  for (int c = 0; c < count; ++c) {
+    const int id = fixed_ids_[c];
+    if (id < 0) {
+      const int i = -1 - id;
+      fix_qr_.col(c).head(d).noalias() = basis_.leftCols(d).transpose() * lv.A().row(i).transpose();
+      const double norm = lv.A().row(i).norm();
+      fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
+    } else {
+      row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);
+      fix_weight_(c) = 1.0 / row_norm_(id);
+    }
+  }
+  const int rank =
+      detail::pivoted_qr(fix_qr_.topLeftCorner(d, count), fix_tau_.data(), fix_perm_.data(),
+                         fix_weight_.data(), settings_->rank_tolerance, work_.data());
+  if (rank == 0) return;
+  detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
+  for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
+  free_ = d - rank;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+HlspSolver::HlspSolver(const HlspCapacity& capacity, const HlspSettings& settings)
+    : settings_(settings), workspace_(std::make_unique<HlspWorkspace>(capacity)) {
+  result_.x = Eigen::VectorXd::Zero(capacity.num_variables);
+  result_.levels.resize(capacity.levels.size());
+  result_.num_levels = 0;
+}
+
+HlspSolver::~HlspSolver() = default;
+HlspSolver::HlspSolver(HlspSolver&&) noexcept = default;
+HlspSolver& HlspSolver::operator=(HlspSolver&&) noexcept = default;
+
+void HlspSolver::reset_warm_start() {
+  workspace_->reset_warm_start();
+}
+
+const HlspResult& HlspSolver::solve(const HlspProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  result_.error = settings_.validate();
+  result_.invalid_level = -1;
+  if (result_.error == HlspError::kNone && !workspace_->fits(problem)) {
+    result_.error = problem.num_variables() != static_cast<int>(result_.x.size())
+                        ? HlspError::kSizeMismatch
+                        : HlspError::kCapacityExceeded;
+  }
+  if (result_.error == HlspError::kNone) result_.error = problem.validate(&result_.invalid_level);
+  if (result_.error != HlspError::kNone) {
+    result_.status = HlspStatus::kInvalidInput;
+  } else {
+    workspace_->solve(problem, settings_, result_);
+  }
+  result_.solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return result_;
+}
+
+}  // namespace ahqp::solver

@@ -1,0 +1,103 @@
+// Every buffer one solve of the hierarchy needs, sized once from the capacity (internal).
+#pragma once
+
+#include <ahqp/solver/hlsp_problem.hpp>
+#include <ahqp/solver/hlsp_result.hpp>
+#include <ahqp/solver/hlsp_settings.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace ahqp::solver {
+
+/// The inequality rows of all levels (general rows then bound rows, per level) share one index,
+/// the row id, laid out by the capacity so that it is stable from tick to tick.
+class HlspWorkspace {
+ public:
+  explicit HlspWorkspace(const HlspCapacity& capacity);
+
+  /// Solves `problem` (already validated) into `result`. Never allocates.
+  void solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result);
+  void reset_warm_start();
+
+  bool fits(const HlspProblem& problem) const;
+
+ private:
+  // --- rows ---
+  double row_dot(int id, const Eigen::VectorXd& v) const;
+  void row_project(int id, const Eigen::MatrixXd& basis, int first_column, int columns, double* out,
+                   int out_stride) const;
+  void row_axpy(int id, double scale, Eigen::VectorXd& v) const;
+  double active_bound(int id) const { return side_[id] > 0 ? row_upper_(id) : row_lower_(id); }
+  double row_scale(int id, double x_scale) const;
+  double row_violation(int id, double value) const;
+
+  // --- one level ---
+  bool solve_level(int k);
+  void prepare_level(int k);
+  void set_hard_active(const int* ids, const signed char* sides, int count);
+  bool try_warm_jump(int k);
+  void activate_violated_soft();
+  void factorize();
+  void compute_step();
+  void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
+  int line_search(double& alpha) const;
+  int worst_multiplier();
+  void finish_level(int k, LevelReport& report);
+  void fix_rows_in_basis(int count);
+  double level_violation(int k) const;
+
+  int num_variables_ = 0;
+  int max_levels_ = 0;
+  int total_rows_ = 0;
+  std::vector<LevelCapacity> capacity_;
+  std::vector<int> level_offset_;  // first row id of each level (size max_levels_ + 1)
+
+  // Per-solve context.
+  const HlspProblem* problem_ = nullptr;
+  const HlspSettings* settings_ = nullptr;
+  int level_ = 0;
+  int iterations_left_ = 0;
+  double damping_ = 0.0;
+  double x_scale_ = 1.0;
+
+  // Per row id.
+  std::vector<int> row_level_, row_local_;
+  std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_;
+  Eigen::VectorXd row_lower_, row_upper_, row_norm_;
+  std::vector<signed char> side_;       // working set: 0 inactive, -1 at lower, +1 at upper
+  std::vector<signed char> warm_side_;  // [level * total_rows_ + id] at the end of that level
+  std::vector<unsigned char> warm_valid_;
+
+  // Row lists of the current level.
+  std::vector<int> hard_ids_;  // rows of higher levels kept as inequalities
+  int num_hard_ = 0;
+  std::vector<int> soft_ids_;  // inequality rows of this level
+  int num_soft_ = 0;
+  std::vector<int> active_hard_;  // working set among hard rows, in factorisation order
+  int num_active_hard_ = 0;
+  std::vector<int> saved_ids_;
+  std::vector<signed char> saved_sides_;
+  std::vector<int> fixed_ids_;  // rows to fix at the end of a level (-1 - i: equality row i)
+
+  // Geometry: x = point, columns 0..free_-1 of basis_ span the directions left by solved levels.
+  Eigen::VectorXd x_, x_start_, x_trial_, p_, p0_, xp_, g_, gz_, y_, z_, dz_, rhs_, res_, work_;
+  Eigen::MatrixXd basis_;  // n × n, orthonormal columns
+  int free_ = 0;
+  Eigen::MatrixXd hard_qr_;  // QR of (rows of the hard working set · basis)ᵀ: n × n
+  Eigen::VectorXd hard_tau_;
+  int num_hard_rank_ = 0;
+  Eigen::MatrixXd rotated_;  // basis · Q_hard: first h columns span the hard rows, the rest is free
+  Eigen::MatrixXd ls_, ls_copy_;  // least-squares matrix of the level in the free coordinates
+  Eigen::VectorXd ls_tau_, ls_weight_;
+  std::vector<int> ls_perm_;
+  int ls_rows_ = 0;
+  int ls_rank_ = 0;
+  bool factor_valid_ = false;
+  Eigen::MatrixXd fix_qr_;  // n × (largest row count of a level)
+  Eigen::VectorXd fix_tau_, fix_weight_;
+  std::vector<int> fix_perm_;
+};
+
+}  // namespace ahqp::solver
