@@ -11,7 +11,9 @@
 namespace ahqp::controller {
 namespace {
 
-bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) { return v.allFinite(); }
+bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return v.allFinite();
+}
 
 bool valid_gains(const Eigen::VectorXd& gains, int n) {
   return gains.size() == n && gains.allFinite() && (gains.array() >= 0.0).all();
@@ -36,9 +38,8 @@ ControllerError ControllerSettings::validate(int n) {
   if (K_qd.size() == 0 && n == 7) K_qd = franka_joint_damping();
   if (K_qp.size() != n || K_qd.size() != n) return ControllerError::kSizeMismatch;
   if (!valid_gains(K_qp, n) || !valid_gains(K_qd, n)) return ControllerError::kBadGain;
-  if (!(dt > 0.0) || !std::isfinite(dt) || !(position_margin >= 0.0) ||
-      !(velocity_factor >= 1.0) || !supervisor.valid() ||
-      solver.validate() != solver::HlspError::kNone) {
+  if (!(dt > 0.0) || !std::isfinite(dt) || !(position_margin >= 0.0) || !(velocity_factor >= 1.0) ||
+      !supervisor.valid() || solver.validate() != solver::HlspError::kNone) {
     return ControllerError::kBadSettings;
   }
   return ControllerError::kNone;
@@ -53,9 +54,9 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   const int n = model.num_joints();
   const tasks::VariableLayout layout = stack_.layout();
   if (layout.n != n || !layout.valid()) {
-    throw std::invalid_argument("controller: the stack's layout has n = " +
-                                std::to_string(layout.n) + ", the model " + model.name() +
-                                " has " + std::to_string(n) + " joints");
+    throw std::invalid_argument(
+        "controller: the stack's layout has n = " + std::to_string(layout.n) + ", the model " +
+        model.name() + " has " + std::to_string(n) + " joints");
   }
   const ControllerError error = settings_.validate(n);
   if (error != ControllerError::kNone) {
@@ -174,6 +175,8 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
     safe_state_command();
     return data_.status;
   }
+  // The last safe reference, should a stage of this tick fail: the q_d of the last good tick.
+  data_.q_d_safe = data_.context.q_d_prev;
   if (!update_model(q, dq)) {
     enter_safe_state(data_.status);
     return data_.status;
@@ -303,7 +306,8 @@ void Controller::integrate_references() {
 
 void Controller::supervise() {
   data_.e_q = (data_.context.q - data_.q_d).cwiseAbs().maxCoeff();
-  if (supervisor_.update(data_.t, settings_.dt, data_.e_q)) switch_behaviour(supervisor_.behaviour());
+  if (supervisor_.update(data_.t, settings_.dt, data_.e_q))
+    switch_behaviour(supervisor_.behaviour());
   data_.behaviour = supervisor_.behaviour();
 }
 
@@ -339,9 +343,9 @@ void Controller::limit_output() {
   }
   if (settings_.limit_torque) {
     const robot::JointLimits& limits = model_.limits();
-    const TorqueLimiting limiting = limit_torque(data_.tau_unlimited, data_.tau_prev,
-                                                 limits.tau_max, limits.dtau_max, settings_.dt,
-                                                 data_.tau);
+    const TorqueLimiting limiting =
+        limit_torque(data_.tau_unlimited, data_.tau_prev, limits.tau_max, limits.dtau_max,
+                     settings_.dt, data_.tau);
     data_.saturated = limiting.saturated;
     data_.rate_limited = limiting.rate_limited;
     data_.tau_saturated_ticks += limiting.saturated ? 1 : 0;
@@ -357,8 +361,6 @@ void Controller::enter_safe_state(TickStatus fault) {
   data_.fault = fault;
   data_.safe_state = true;
   ++data_.safe_state_entries;
-  // The last safe reference: the q_d of the last tick that completed.
-  data_.q_d_safe = data_.context.q_d_prev;
   if (!data_.q_d_safe.allFinite()) data_.q_d_safe = data_.q_valid;
   safe_state_command();
 }
@@ -373,6 +375,10 @@ void Controller::safe_state_command() {
   data_.e_q = (data_.q_valid - data_.q_d).cwiseAbs().maxCoeff();
   joint_impedance(settings_.K_qp, settings_.K_qd, data_.q_d, data_.dq_d, data_.q_valid,
                   data_.dq_valid, c.g, data_.tau_unlimited);
+  // A non-finite gain must not reach the motors: fall back to gravity compensation, and to the
+  // previous command if even that is not finite.
+  if (!data_.tau_unlimited.allFinite()) data_.tau_unlimited = c.g;
+  if (!data_.tau_unlimited.allFinite()) data_.tau_unlimited = data_.tau_prev;
   const TorqueLimiting limiting = limit_torque(data_.tau_unlimited, data_.tau_prev, limits.tau_max,
                                                limits.dtau_max, settings_.dt, data_.tau);
   data_.saturated = limiting.saturated;

@@ -49,8 +49,7 @@ solver::HlspCapacity Stack::capacity() {
   for (const tasks::RowCounts& counts : row_counts_) total += counts;
   solver::HlspCapacity capacity;
   capacity.num_variables = layout_.num_variables();
-  capacity.levels.assign(level_names_.size(),
-                         {total.equalities, total.inequalities, total.bounds});
+  capacity.levels.assign(level_names_.size(), {total.equalities, total.inequalities, total.bounds});
   return capacity;
 }
 
@@ -150,8 +149,7 @@ solver::HlspError Stack::assemble(const tasks::TickContext& context, bool reques
       if (placements[t].writes() && placements[t].level == k) used += row_counts_[t];
     }
     solver::HlspLevel& level = problem.level(k);
-    const solver::HlspError error =
-        level.resize(used.equalities, used.inequalities, used.bounds);
+    const solver::HlspError error = level.resize(used.equalities, used.inequalities, used.bounds);
     if (error != solver::HlspError::kNone) return error;
     // Each task appends after the rows the tasks before it wrote in this level.
     tasks::RowCounts offset;

@@ -13,8 +13,14 @@ double braking_velocity(double distance, double decel, double dt) {
 
 VelocityInterval position_interval(double position, double min, double max, double decel,
                                    double dt) {
-  return {std::max((min - position) / dt, -braking_velocity(position - min, decel, dt)),
-          std::min((max - position) / dt, braking_velocity(max - position, decel, dt))};
+  VelocityInterval interval{
+      std::max((min - position) / dt, -braking_velocity(position - min, decel, dt)),
+      std::min((max - position) / dt, braking_velocity(max - position, decel, dt))};
+  // A reference already beyond a limit (after an infeasible tick) may always head back at the
+  // one-tick rate, however far the other limit is.
+  if (position > max) interval.lo = std::min(interval.lo, interval.hi);
+  if (position < min) interval.hi = std::max(interval.hi, interval.lo);
+  return interval;
 }
 
 VelocityInterval velocity_interval(double v_max) {

@@ -2,7 +2,9 @@
 
 namespace ahqp::tasks {
 
-RowCounts YieldTask::row_counts(const VariableLayout& layout) const { return {layout.n, 0, 0}; }
+RowCounts YieldTask::row_counts(const VariableLayout& layout) const {
+  return {layout.n, 0, 0};
+}
 
 void YieldTask::write(const TickContext& context, TaskRows& rows) const {
   const double dt = context.dt;

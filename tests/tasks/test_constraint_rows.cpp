@@ -32,6 +32,16 @@ TEST(VelocityInterval, BrakingVelocityStopsExactlyAtTheLimit) {
   EXPECT_EQ(braking_velocity(-0.1, 10, 1e-3), 0.0);
 }
 
+TEST(VelocityInterval, PositionIntervalBeyondALimitHeadsBack) {
+  // 0.01 rad beyond the upper limit: the interval holds the return at (max − p)/Δt.
+  const VelocityInterval above = position_interval(1.01, -2.0, 1.0, 5.0, 1e-3);
+  EXPECT_LE(above.lo, above.hi);
+  EXPECT_NEAR(above.hi, -10.0, 1e-12);
+  const VelocityInterval below = position_interval(-2.01, -2.0, 1.0, 5.0, 1e-3);
+  EXPECT_LE(below.lo, below.hi);
+  EXPECT_NEAR(below.lo, 10.0, 1e-12);
+}
+
 TEST(VelocityInterval, IntersectionInPriorityNeverEmpties) {
   const VelocityInterval a{0.0, 1.0};
   const VelocityInterval inside = intersect_in_priority(a, {0.5, 2.0});

@@ -89,7 +89,8 @@ class Controller {
 
   /// Re-anchors at the measured state: q_d = q, q̇_d = 0, x_d = x_a, τ_prev = g(q); clears the safe
   /// state, the transition and the supervisor. Call before the first tick. Never allocates.
-  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq);
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q,
+             const Eigen::Ref<const Eigen::VectorXd>& dq);
 
   /// One control tick from the measured q, q̇ (n each). Writes data(); returns data().status.
   TickStatus tick(const Eigen::Ref<const Eigen::VectorXd>& q,

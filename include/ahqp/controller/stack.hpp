@@ -15,11 +15,11 @@ namespace ahqp::controller {
 /// Says that a stack call was misused. Nothing changes when an error is returned.
 enum class StackError {
   kNone = 0,
-  kUnknownTask,   ///< a task id outside [0, num_tasks())
-  kUnknownLevel,  ///< a level index outside [0, num_levels())
-  kDuplicateName, ///< add_level / add_task with a name already used
-  kFinalised,     ///< a setup call (add_level, add_task) after the first assembly
-  kBadLayout,     ///< the layout is not valid (n ≤ 0 or m not 3 or 6)
+  kUnknownTask,    ///< a task id outside [0, num_tasks())
+  kUnknownLevel,   ///< a level index outside [0, num_levels())
+  kDuplicateName,  ///< add_level / add_task with a name already used
+  kFinalised,      ///< a setup call (add_level, add_task) after the first assembly
+  kBadLayout,      ///< the layout is not valid (n ≤ 0 or m not 3 or 6)
 };
 
 std::string_view to_string(StackError error);
@@ -72,7 +72,8 @@ class Stack {
   /// Calls every task's advance() and steps the transition. Never allocates.
   void advance(const tasks::TickContext& context);
   /// Writes the rows of the placement in use (`requested` false) or of the requested placement
-  /// (`requested` true, during a transition) into `problem`, built from capacity(). Never allocates.
+  /// (`requested` true, during a transition) into `problem`, built from capacity(). Never
+  /// allocates.
   solver::HlspError assemble(const tasks::TickContext& context, bool requested,
                              solver::HlspProblem& problem) const;
   bool in_transition() const { return in_transition_; }

@@ -11,12 +11,12 @@ namespace ahqp::controller {
 /// rate-limited like every command. The latch holds until Controller::reset().
 enum class TickStatus {
   kOk = 0,
-  kSolverIterationLimit,    ///< the solver hit its cap; its best point was used (not latched)
-  kNonFiniteMeasurement,    ///< NaN or ±Inf in the measured q or q̇
-  kMeasurementOutOfRange,   ///< measured q outside the range (plus margin) or |q̇| implausible
-  kSolverFailed,            ///< the assembled problem was invalid (a NaN target or gain, ...)
-  kNonFiniteCommand,        ///< a NaN or ±Inf reference or torque was produced
-  kSafeStateHeld,           ///< a fault latched on an earlier tick; still in the safe state
+  kSolverIterationLimit,   ///< the solver hit its cap; its best point was used (not latched)
+  kNonFiniteMeasurement,   ///< NaN or ±Inf in the measured q or q̇
+  kMeasurementOutOfRange,  ///< measured q outside the range (plus margin) or |q̇| implausible
+  kSolverFailed,           ///< the assembled problem was invalid (a NaN target or gain, ...)
+  kNonFiniteCommand,       ///< a NaN or ±Inf reference or torque was produced
+  kSafeStateHeld,          ///< a fault latched on an earlier tick; still in the safe state
 };
 
 std::string_view to_string(TickStatus status);
@@ -30,10 +30,10 @@ inline bool is_fault(TickStatus status) {
 /// std::invalid_argument with this text; per-tick functions return it.
 enum class ControllerError {
   kNone = 0,
-  kSizeMismatch,   ///< a vector does not have n entries
-  kBadGain,        ///< a gain is negative or not finite
-  kBadSettings,    ///< other settings out of range (Δt ≤ 0, supervisor thresholds, …)
-  kNotClassical,   ///< a Cartesian reference given to a controller of the augmented layout
+  kSizeMismatch,  ///< a vector does not have n entries
+  kBadGain,       ///< a gain is negative or not finite
+  kBadSettings,   ///< other settings out of range (Δt ≤ 0, supervisor thresholds, …)
+  kNotClassical,  ///< a Cartesian reference given to a controller of the augmented layout
 };
 
 std::string_view to_string(ControllerError error);

@@ -18,7 +18,8 @@ struct VelocityInterval {
 double braking_velocity(double distance, double decel, double dt);
 
 /// Position limits (16) one tick ahead with the braking bound, for a reference at `position`:
-/// [max((min − p)/Δt, −braking(p − min)), min((max − p)/Δt, braking(max − p))].
+/// [max((min − p)/Δt, −braking(p − min)), min((max − p)/Δt, braking(max − p))]; for a reference
+/// beyond a limit, the interval is widened to contain the one-tick return rate (never empty).
 VelocityInterval position_interval(double position, double min, double max, double decel,
                                    double dt);
 

@@ -1,0 +1,44 @@
+// The controller's default stack (DESIGN.md's table, from the paper's Experiment 1 and IV).
+#pragma once
+
+#include <ahqp/controller/stack.hpp>
+#include <ahqp/robot/robot_model.hpp>
+#include <ahqp/tasks/cartesian_limits_constraint.hpp>
+#include <ahqp/tasks/joint_limits_constraint.hpp>
+#include <ahqp/tasks/target_task.hpp>
+
+namespace ahqp::controller {
+
+/// A box in front of the Panda's base that keeps x_d in the reachable workspace above a table at
+/// z = 0 (m, in W). Used by the default stack.
+tasks::CartesianLimits default_cartesian_limits();
+
+struct DefaultStackOptions {
+  tasks::Layout layout = tasks::Layout::kAugmented;
+  int m = 6;
+  double fade_time = 0.5;                                 ///< s, the stack's transition time
+  tasks::Vector6d K_p = tasks::Vector6d::Constant(10.0);  ///< CLIK gain (1/s)
+  tasks::TargetTaskSettings target;
+  double posture_gain = 2.0;  ///< 1/s
+  double yield_gain = 5.0;    ///< 1/s (free behaviour)
+  double rho = 1e-2;          ///< regularisation weight
+  tasks::JointLimitsSettings joint_limits;
+  tasks::CartesianLimits cartesian_limits = default_cartesian_limits();
+  bool torque_limits = true;
+  double torque_scale = 1.0;  ///< fraction of τ_max the hard level allows through (19)
+};
+
+/// Task ids in the stack made by make_default_stack (-1: not in this layout).
+struct DefaultStackIds {
+  int joint_limits = -1, cartesian_limits = -1, torque_limits = -1;
+  int clik = -1, target = -1, yield = -1, posture = -1, regularisation = -1;
+};
+
+/// Levels "hard" (joint limits with braking and jerk, x_d box/velocity/acceleration, torque via
+/// (19)), "clik" (10), "target" (12; the yield task waits there, inactive, for the free
+/// behaviour), "posture" (13, q_ref = the model's home), "regularisation" (11, ρ χ = 0). The target
+/// starts at the tool pose of the model's home configuration. Allocates (setup).
+Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptions& options = {},
+                         DefaultStackIds* ids = nullptr);
+
+}  // namespace ahqp::controller

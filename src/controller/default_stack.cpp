@@ -1,0 +1,59 @@
+#include <ahqp/controller/default_stack.hpp>
+#include <ahqp/tasks/clik_task.hpp>
+#include <ahqp/tasks/posture_task.hpp>
+#include <ahqp/tasks/regularisation_task.hpp>
+#include <ahqp/tasks/torque_limits_constraint.hpp>
+#include <ahqp/tasks/yield_task.hpp>
+
+#include <memory>
+
+namespace ahqp::controller {
+
+tasks::CartesianLimits default_cartesian_limits() {
+  tasks::CartesianLimits limits;
+  limits.p_min << 0.1, -0.6, 0.05;
+  limits.p_max << 0.85, 0.6, 1.0;
+  return limits;
+}
+
+Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptions& options,
+                         DefaultStackIds* ids) {
+  const tasks::VariableLayout layout{options.layout, model.num_joints(), options.m};
+  Stack stack(layout, options.fade_time);
+  const int hard = stack.add_level("hard");
+  const int clik = stack.add_level("clik");
+  const int target = stack.add_level("target");
+  const int posture = stack.add_level("posture");
+  const int regularisation = stack.add_level("regularisation");
+
+  robot::RobotData data(model);
+  robot::update(model, data, model.home(), Eigen::VectorXd::Zero(model.num_joints()));
+  const Eigen::Isometry3d X_W_home = robot::frame_pose(model, data, model.tool_frame());
+
+  DefaultStackIds made;
+  made.joint_limits =
+      stack.add_task(std::make_shared<tasks::JointLimitsConstraint>(options.joint_limits), hard);
+  if (layout.augmented()) {
+    made.cartesian_limits = stack.add_task(
+        std::make_shared<tasks::CartesianLimitsConstraint>(options.cartesian_limits), hard);
+  }
+  if (options.torque_limits) {
+    made.torque_limits =
+        stack.add_task(std::make_shared<tasks::TorqueLimitsConstraint>(options.torque_scale), hard);
+  }
+  made.clik = stack.add_task(std::make_shared<tasks::ClikTask>(options.K_p), clik);
+  if (layout.augmented()) {
+    made.target =
+        stack.add_task(std::make_shared<tasks::TargetTask>(X_W_home, options.target), target);
+    made.yield = stack.add_task(std::make_shared<tasks::YieldTask>(options.yield_gain), target,
+                                /*active=*/false);
+  }
+  made.posture = stack.add_task(
+      std::make_shared<tasks::PostureTask>(model.home(), options.posture_gain), posture);
+  made.regularisation =
+      stack.add_task(std::make_shared<tasks::RegularisationTask>(options.rho), regularisation);
+  if (ids != nullptr) *ids = made;
+  return stack;
+}
+
+}  // namespace ahqp::controller

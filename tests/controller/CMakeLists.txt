@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(test_controller_kinematic
+  test_stack.cpp
+  test_joint_impedance.cpp
+  test_compliance_supervisor.cpp
+  test_closed_loop.cpp
+  test_cartesian_stiffness.cpp)
+target_link_libraries(test_controller_kinematic PRIVATE ahqp::controller GTest::gtest_main)
+target_compile_definitions(test_controller_kinematic PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_controller_kinematic)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(test_controller_realtime test_realtime.cpp)
+target_link_libraries(test_controller_realtime PRIVATE ahqp::controller GTest::gtest_main)
+target_compile_definitions(test_controller_realtime PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_controller_realtime)
+
+add_executable(test_controller_config test_controller_config.cpp)
+target_link_libraries(test_controller_config PRIVATE ahqp::io ahqp::controller GTest::gtest_main)
+target_compile_definitions(test_controller_config PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_controller_config)
+
+# The example program is built with the project and run as a test.
+if(TARGET example_reach_and_yield)
+  add_test(NAME example_reach_and_yield
+           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR}/models/panda/panda.xml)
+endif()

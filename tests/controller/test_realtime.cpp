@@ -1,0 +1,94 @@
+// The tick never allocates: Eigen's malloc guard plus a global operator-new hook, over ticks that
+// include transitions, a switch of behaviour and the safe state.
+#include "panda_fixture.hpp"
+
+#include <gtest/gtest.h>
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace ahqp::controller {
+namespace {
+
+using testing::panda;
+
+TEST(Realtime, TickNeverAllocates) {
+  for (tasks::Layout layout : {tasks::Layout::kAugmented, tasks::Layout::kClassical}) {
+    DefaultStackOptions options;
+    options.layout = layout;
+    DefaultStackIds ids;
+    ControllerSettings settings;
+    settings.supervisor.threshold = 0.004;  // so that the kinematic loop's push below switches
+    settings.supervisor.release = 0.001;
+    Controller controller(panda(), make_default_stack(panda(), options, &ids), settings);
+    testing::KinematicLoop loop(controller);
+    Eigen::Isometry3d X_t = testing::home_orientation_at({0.55, 0.1, 0.35});
+    Eigen::Isometry3d X_d = controller.data().X_Wd;
+
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    long safe_ticks = 0;
+    Eigen::VectorXd offset = Eigen::VectorXd::Zero(7), q_meas(7);
+    for (int k = 0; k < 3000; ++k) {
+      if (layout == tasks::Layout::kAugmented && k == 10) {
+        static_cast<tasks::TargetTask&>(controller.stack().task(ids.target)).set_target(X_t);
+      }
+      if (layout == tasks::Layout::kClassical) {
+        X_d.translation().y() += 5e-5;
+        controller.set_cartesian_reference(X_d, tasks::Vector6d::Zero());
+      }
+      if (k == 800) controller.stack().remove(ids.posture);
+      if (k == 1400) controller.stack().insert(ids.posture, 3);
+      // A push the kinematic loop cannot see: the measured q drifts 0.03 rad from q_d, then back.
+      if (k >= 1500 && k < 1800) offset(0) += 1e-4;
+      if (k >= 2000 && k < 2300) offset(0) -= 1e-4;
+      q_meas = loop.q;
+      q_meas += offset;
+      if (k == 2700) q_meas(2) = std::numeric_limits<double>::quiet_NaN();
+      const TickStatus status = controller.tick(q_meas, loop.dq);
+      loop.q = controller.data().q_d;
+      loop.dq = controller.data().dq_d;
+      safe_ticks += is_fault(status) ? 1 : 0;
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << tasks::to_string(layout);
+    EXPECT_GT(safe_ticks, 0);
+    if (layout == tasks::Layout::kAugmented) {
+      EXPECT_GE(controller.supervisor().num_events(), 1);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ahqp::controller

@@ -1,0 +1,124 @@
+// The stack: assembly into levels, edits, transitions, and strict priority (a lower task never
+// changes a higher level's residual).
+#include "panda_fixture.hpp"
+
+#include <ahqp/controller/stack.hpp>
+#include <ahqp/solver/hlsp_solver.hpp>
+#include <ahqp/tasks/posture_task.hpp>
+#include <ahqp/tasks/regularisation_task.hpp>
+
+#include <gtest/gtest.h>
+
+namespace ahqp::controller {
+namespace {
+
+using testing::panda;
+
+TEST(Stack, AssemblesEachLevelFromItsTasksInOrder) {
+  const tasks::VariableLayout layout{tasks::Layout::kAugmented, 7, 6};
+  Stack stack(layout, 0.0);
+  const int a = stack.add_level("a");
+  const int b = stack.add_level("b");
+  EXPECT_EQ(stack.add_level("a"), -1);
+  const int reg = stack.add_task(std::make_shared<tasks::RegularisationTask>(2.0), a);
+  const int posture =
+      stack.add_task(std::make_shared<tasks::PostureTask>(Eigen::VectorXd::Ones(7), 1.0), a);
+  const int other = stack.add_task(
+      std::make_shared<tasks::RegularisationTask>(3.0, tasks::RegularisedPart::kJointVelocity,
+                                                  tasks::RegularisationMode::kMagnitude, "reg_b"),
+      b);
+  solver::HlspProblem problem(stack.capacity());
+  EXPECT_EQ(stack.add_level("c"), -1);  // finalised
+  tasks::TickContext context(layout);
+  const robot::JointLimits limits = panda().limits();
+  context.limits = &limits;
+  ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
+  // Level a: 13 regularisation rows then 7 posture rows; level b: 7 rows.
+  ASSERT_EQ(problem.level(a).num_equalities(), 20);
+  EXPECT_EQ(problem.level(a).A().topRows(13), 2.0 * Eigen::MatrixXd::Identity(13, 13));
+  EXPECT_EQ(problem.level(a).A().block(13, 0, 7, 7), context.dt * Eigen::MatrixXd::Identity(7, 7));
+  EXPECT_EQ(problem.level(b).num_equalities(), 7);
+  // Removing the first task of a level shifts the next one up; within a level the rows follow
+  // the order in which the tasks were added.
+  EXPECT_EQ(stack.remove(reg), StackError::kNone);
+  EXPECT_EQ(stack.move(posture, b), StackError::kNone);
+  stack.advance(context);  // fade time 0: takes effect at once
+  ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
+  EXPECT_EQ(problem.level(a).num_equalities(), 0);
+  EXPECT_EQ(problem.level(b).num_equalities(), 14);
+  EXPECT_EQ(problem.level(b).A().topRows(7).leftCols(7),
+            context.dt * Eigen::MatrixXd::Identity(7, 7));
+  EXPECT_EQ(problem.level(b).A().bottomRows(7).leftCols(7), 3.0 * Eigen::MatrixXd::Identity(7, 7));
+  EXPECT_EQ(stack.move(other, 5), StackError::kUnknownLevel);
+  EXPECT_EQ(stack.activate(42), StackError::kUnknownTask);
+}
+
+TEST(Stack, TransitionBlendsWithASmoothstepOverTheFadeTime) {
+  const tasks::VariableLayout layout{tasks::Layout::kAugmented, 7, 6};
+  Stack stack(layout, 0.1);
+  const int a = stack.add_level("a");
+  const int task = stack.add_task(std::make_shared<tasks::RegularisationTask>(), a);
+  stack.capacity();
+  tasks::TickContext context(layout);
+  stack.deactivate(task);
+  double previous = 0.0;
+  int ticks = 0;
+  stack.advance(context);
+  EXPECT_TRUE(stack.in_transition());
+  while (stack.in_transition()) {
+    const double s = stack.blend();
+    EXPECT_GE(s, previous);
+    // smoothstep's slope is at most 1.5 per fade time.
+    EXPECT_LE(s - previous, 1.5 * context.dt / 0.1 + 1e-12);
+    previous = s;
+    stack.advance(context);
+    ++ticks;
+  }
+  EXPECT_NEAR(ticks, 100, 1);
+  EXPECT_FALSE(stack.placement(task).writes());
+}
+
+TEST(Stack, RemovingOrAddingALowerTaskLeavesHigherResidualsUnchanged) {
+  // Drive toward a target outside the Cartesian box so that the target level keeps a residual.
+  DefaultStackOptions options;
+  options.fade_time = 0.0;
+  options.target.smoothing_time = 0.0;  // the extra advance() calls below must not move it
+  DefaultStackIds ids;
+  Controller controller(panda(), make_default_stack(panda(), options, &ids),
+                        testing::kinematic_settings());
+  testing::KinematicLoop loop(controller);
+  auto& target = static_cast<tasks::TargetTask&>(controller.stack().task(ids.target));
+  target.set_target(testing::home_orientation_at({0.95, 0.2, 0.3}));
+  Stack& stack = controller.stack();
+  solver::HlspProblem problem(stack.capacity());
+  solver::HlspSolver solver(stack.capacity());
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_FALSE(is_fault(loop.step()));
+    if (k % 100 != 99) continue;
+    const tasks::TickContext& context = controller.data().context;
+    double with[3], without[3];
+    stack.insert(ids.posture, stack.find_level("posture"));
+    stack.finish_transition();
+    stack.advance(context);
+    ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
+    const solver::HlspResult& r1 = solver.solve(problem);
+    for (int level = 0; level < 3; ++level) with[level] = r1.levels[level].violation;
+    stack.remove(ids.posture);
+    stack.advance(context);
+    ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
+    const solver::HlspResult& r2 = solver.solve(problem);
+    for (int level = 0; level < 3; ++level) without[level] = r2.levels[level].violation;
+    for (int level = 0; level < 3; ++level) {
+      EXPECT_NEAR(with[level], without[level], 1e-9) << "level " << level << " tick " << k;
+    }
+    // The target level is really in conflict with the box (its residual is not zero).
+    if (k > 1000) {
+      EXPECT_GT(with[2], 1e-6);
+    }
+    stack.insert(ids.posture, stack.find_level("posture"));
+    stack.advance(context);
+  }
+}
+
+}  // namespace
+}  // namespace ahqp::controller
