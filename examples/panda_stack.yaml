@@ -9,9 +9,9 @@ gains:
   K_qd: [50, 50, 50, 50, 30, 25, 15]
 supervisor:
   enabled: true
-  threshold: 0.008
-  release: 0.003
-  dwell_on: 0.2
+  threshold: 0.012
+  release: 0.004
+  dwell_on: 0.25
   dwell_off: 0.4
 tasks:
   - {name: joint_limits, type: joint_limits, position: true, velocity: true, acceleration: true, jerk: true}

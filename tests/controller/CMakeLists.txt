@@ -26,3 +26,9 @@ if(TARGET example_reach_and_yield)
   add_test(NAME example_reach_and_yield
            COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR}/models/panda/panda.xml)
 endif()
+
+# The supervisor's defaults against the physics plant.
+add_executable(test_controller_plant test_supervisor_plant.cpp)
+target_link_libraries(test_controller_plant PRIVATE ahqp::controller ahqp::sim GTest::gtest_main)
+target_compile_definitions(test_controller_plant PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_controller_plant)

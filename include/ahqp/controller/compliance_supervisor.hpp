@@ -17,9 +17,9 @@ std::string_view to_string(Behaviour behaviour);
 /// Defaults and their derivation: docs/controller.md, "Compliance supervisor".
 struct SupervisorSettings {
   bool enabled = true;
-  double threshold = 0.008;  ///< rad: e_q above this for dwell_on → free
-  double release = 0.003;    ///< rad (< threshold): e_q below this for dwell_off → constrained
-  double dwell_on = 0.2;     ///< s
+  double threshold = 0.012;  ///< rad: e_q above this for dwell_on → free
+  double release = 0.004;    ///< rad (< threshold): e_q below this for dwell_off → constrained
+  double dwell_on = 0.25;    ///< s
   double dwell_off = 0.4;    ///< s
   /// True when the thresholds are finite, 0 ≤ release < threshold and the dwells ≥ 0.
   bool valid() const;

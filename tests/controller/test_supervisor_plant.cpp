@@ -1,0 +1,78 @@
+// The supervisor's defaults on the physics plant (MuJoCo Panda on its table, default gains): a push
+// at the tool of at most 30 N lasting at most 0.15 s never switches; a steady pull of 20 N held for
+// 1 s always switches, within 0.5 s of its start. Six directions each.
+#include "panda_fixture.hpp"
+
+#include <ahqp/sim/mujoco_plant.hpp>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ahqp::controller {
+namespace {
+
+struct PushRun {
+  int switches_to_free = 0;
+  double first_switch_t = -1.0;
+  double max_e_q = 0.0;
+};
+
+// Holds the home pose for 0.5 s, applies `force` at the tool from t = 0.5 s for `duration`, runs
+// until t = 3 s, and reports the switches.
+PushRun run_with_force(const Eigen::Vector3d& force, double duration) {
+  sim::PlantSettings plant_settings;
+  plant_settings.scene_file = std::string(AHQP_SOURCE_DIR) + "/models/scenes/panda_table.xml";
+  sim::MujocoPlant plant(plant_settings);
+  const robot::RobotModel& model = testing::panda();
+  plant.reset(model.home(), Eigen::VectorXd::Zero(7));
+  const int tool = plant.add_point_load("tcp");
+  Controller controller(model, make_default_stack(model));
+  robot::RobotState state;
+  state.resize(7);
+  plant.read_state(state);
+  controller.reset(state.q, state.dq);
+  PushRun run;
+  const double start = 0.5;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 1e-3;
+    plant.set_point_force(tool,
+                          t >= start && t < start + duration ? force : Eigen::Vector3d::Zero());
+    plant.read_state(state);
+    const TickStatus status = controller.tick(state.q, state.dq);
+    EXPECT_FALSE(is_fault(status)) << to_string(status);
+    plant.write_torque(t, controller.data().tau);
+    run.max_e_q = std::max(run.max_e_q, controller.data().e_q);
+  }
+  const ComplianceSupervisor& supervisor = controller.supervisor();
+  for (int i = 0; i < std::min(supervisor.num_events(), supervisor.max_events()); ++i) {
+    if (supervisor.event(i).to != Behaviour::kFree) continue;
+    if (run.switches_to_free++ == 0) run.first_switch_t = supervisor.event(i).t - start;
+  }
+  return run;
+}
+
+const Eigen::Vector3d kDirections[] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                       Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+                                       Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+
+TEST(SupervisorOnPlant, ShortPushesNeverSwitch) {
+  for (const Eigen::Vector3d& direction : kDirections) {
+    const PushRun run = run_with_force(30.0 * direction, 0.15);
+    EXPECT_EQ(run.switches_to_free, 0)
+        << "push along " << direction.transpose() << ", max e_q " << run.max_e_q;
+  }
+}
+
+TEST(SupervisorOnPlant, SteadyPullsSwitchWithinHalfASecond) {
+  for (const Eigen::Vector3d& direction : kDirections) {
+    const PushRun run = run_with_force(20.0 * direction, 1.0);
+    EXPECT_GE(run.switches_to_free, 1)
+        << "pull along " << direction.transpose() << ", max e_q " << run.max_e_q;
+    EXPECT_GE(run.first_switch_t, 0.0);
+    EXPECT_LE(run.first_switch_t, 0.5) << "pull along " << direction.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace ahqp::controller
