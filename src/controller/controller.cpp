@@ -4,6 +4,7 @@
 #include <ahqp/tasks/target_task.hpp>
 #include <ahqp/tasks/yield_task.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,27 @@ bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) {
 
 bool valid_gains(const Eigen::VectorXd& gains, int n) {
   return gains.size() == n && gains.allFinite() && (gains.array() >= 0.0).all();
+}
+
+// Rows of a level whose value at x lies on one of its bounds (to a relative 1e-9): the hard
+// limits that shape this tick's command. Counted from the rows, not from the solver's active set
+// (which may keep rows it has not released yet).
+int count_rows_on_bounds(const solver::HlspLevel& level, const Eigen::VectorXd& x) {
+  auto on_bound = [](double value, double lower, double upper) {
+    const double tol_lo = 1e-9 * std::max(1.0, std::abs(lower));
+    const double tol_up = 1e-9 * std::max(1.0, std::abs(upper));
+    return value <= lower + tol_lo || value >= upper - tol_up;
+  };
+  int count = 0;
+  for (int i = 0; i < level.num_bounds(); ++i) {
+    const double value = level.bound_coefficient()(i) * x(level.bound_index()(i));
+    count += on_bound(value, level.bound_lower()(i), level.bound_upper()(i)) ? 1 : 0;
+  }
+  for (int i = 0; i < level.num_inequalities(); ++i) {
+    const double value = level.C().row(i).dot(x);
+    count += on_bound(value, level.lower()(i), level.upper()(i)) ? 1 : 0;
+  }
+  return count;
 }
 
 }  // namespace
@@ -255,7 +277,6 @@ bool Controller::solve() {
   data_.solve_us += result.solve_us;
   data_.solver_iterations += result.iterations;
   if (result.status == solver::HlspStatus::kInvalidInput) return false;
-  if (result.num_levels > 0 && result.levels[0].active_rows > 0) ++data_.active_inequality_ticks;
   data_.chi = result.x;
   if (data_.in_transition) {
     const solver::HlspResult& other = solvers_[1 - slot].solve(problems_[1 - slot]);
@@ -271,6 +292,10 @@ bool Controller::solve() {
   if (data_.solver_status == solver::HlspStatus::kIterationLimit) {
     data_.status = TickStatus::kSolverIterationLimit;
   }
+  data_.active_hard_rows = problems_[slot].num_levels() > 0
+                               ? count_rows_on_bounds(problems_[slot].level(0), data_.chi)
+                               : 0;
+  if (data_.active_hard_rows > 0) ++data_.active_inequality_ticks;
   return true;
 }
 

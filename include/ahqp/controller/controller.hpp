@@ -65,7 +65,7 @@ struct ControllerData {
   long ticks = 0;
   long tau_saturated_ticks = 0;
   long rate_limited_ticks = 0;
-  long active_inequality_ticks = 0;  ///< ticks with an active inequality/bound in the hard level
+  long active_inequality_ticks = 0;  ///< ticks with active_hard_rows > 0
   long safe_state_entries = 0;
   double t = 0.0;  ///< time since reset (s)
 
@@ -74,6 +74,8 @@ struct ControllerData {
   double solve_us = 0.0;  ///< sum over the problems solved this tick
   int solver_iterations = 0;
   bool in_transition = false;
+  /// Inequality and bound rows of the hard level (level 0) on one of their bounds at χ.
+  int active_hard_rows = 0;
 
   // Internal (the last finite measurement and safe reference).
   Eigen::VectorXd q_valid, dq_valid, q_d_safe, tau_prev, chi_other;
