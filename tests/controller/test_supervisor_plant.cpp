@@ -76,3 +76,49 @@ TEST(SupervisorOnPlant, SteadyPullsSwitchWithinHalfASecond) {
 
 }  // namespace
 }  // namespace ahqp::controller
+
+namespace ahqp::controller {
+namespace {
+
+// A grasp: the plant and the controller learn the same 1 kg payload in the same tick. g(q) takes it
+// at once (the rate limiter spreads the torque step over a few ticks), so e_q stays far below the
+// switching threshold and nothing switches.
+TEST(SupervisorOnPlant, PayloadChangeAtAGraspDoesNotSwitch) {
+  sim::PlantSettings plant_settings;
+  plant_settings.scene_file = std::string(AHQP_SOURCE_DIR) + "/models/scenes/panda_table.xml";
+  sim::MujocoPlant plant(plant_settings);
+  const robot::RobotModel& model = testing::panda();
+  plant.reset(model.home(), Eigen::VectorXd::Zero(7));
+  Controller controller(model, make_default_stack(model));
+  robot::RobotState state;
+  state.resize(7);
+  plant.read_state(state);
+  controller.reset(state.q, state.dq);
+  robot::Payload payload;
+  payload.mass = 1.0;
+  payload.com = Eigen::Vector3d(0.0, 0.0, 0.1);
+  payload.inertia = Eigen::Matrix3d::Identity() * 1e-3;
+  double max_e_q_after = 0.0;
+  Eigen::VectorXd g_before;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 1e-3;
+    if (k == 500) {
+      g_before = controller.data().context.g;
+      ASSERT_EQ(plant.set_payload(payload), sim::PlantError::kNone);
+      ASSERT_EQ(controller.set_payload(payload), robot::PayloadError::none);
+    }
+    plant.read_state(state);
+    ASSERT_FALSE(is_fault(controller.tick(state.q, state.dq)));
+    plant.write_torque(t, controller.data().tau);
+    if (k == 501) {
+      // The payload entered g(q): 1 kg more at the flange loads the shoulder and elbow.
+      EXPECT_GT((controller.data().context.g - g_before).cwiseAbs().maxCoeff(), 1.0);
+    }
+    if (k >= 500) max_e_q_after = std::max(max_e_q_after, controller.data().e_q);
+  }
+  EXPECT_EQ(controller.supervisor().num_events(), 0);
+  EXPECT_LT(max_e_q_after, 0.5 * controller.supervisor().settings().threshold);
+}
+
+}  // namespace
+}  // namespace ahqp::controller
