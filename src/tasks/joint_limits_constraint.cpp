@@ -19,7 +19,12 @@ void JointLimitsConstraint::write(const TickContext& context, TaskRows& rows) co
                                    settings_.braking_fraction * s * limits.ddq_max(i), dt);
     }
     if (settings_.velocity) {
-      interval = intersect_in_priority(interval, velocity_interval(s * limits.dq_max(i)));
+      VelocityInterval velocity = velocity_interval(s * limits.dq_max(i));
+      if (settings_.jerk) {
+        velocity = jerk_aware_velocity_interval(context.dq_d_prev(i), s * limits.dq_max(i),
+                                                s * limits.dddq_max(i), dt);
+      }
+      interval = intersect_in_priority(interval, velocity);
     }
     if (settings_.acceleration) {
       interval = intersect_in_priority(

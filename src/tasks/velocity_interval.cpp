@@ -27,6 +27,18 @@ VelocityInterval velocity_interval(double v_max) {
   return {-v_max, v_max};
 }
 
+VelocityInterval jerk_aware_velocity_interval(double v_prev, double v_max, double j_max,
+                                              double dt) {
+  // Largest step u ≥ 0 with u + u² / (2 j Δt²) ≤ v_max − v_prev: after accelerating at u / Δt, the
+  // jerk-limited return of the acceleration to 0 adds (u / Δt)² / (2 j) of velocity.
+  auto largest_step = [&](double room) {
+    if (room <= 0.0) return room;
+    const double c = j_max * dt * dt;
+    return -c + std::sqrt(c * c + 2.0 * c * room);
+  };
+  return {v_prev - largest_step(v_max + v_prev), v_prev + largest_step(v_max - v_prev)};
+}
+
 VelocityInterval acceleration_interval(double v_prev, double a_max, double dt) {
   return {v_prev - a_max * dt, v_prev + a_max * dt};
 }

@@ -42,6 +42,27 @@ TEST(VelocityInterval, PositionIntervalBeyondALimitHeadsBack) {
   EXPECT_NEAR(below.lo, 10.0, 1e-12);
 }
 
+TEST(VelocityInterval, JerkAwareVelocityBoundLeavesRoomToStopAccelerating) {
+  // Step to the bound, then bring the acceleration back to 0 at the jerk limit tick by tick: the
+  // velocity never passes v_max.
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double v_max = 2.175, j_max = 7500.0, dt = 1e-3;
+  for (int k = 0; k < 200; ++k) {
+    const double v_prev = (2 * unit(rng) - 1) * v_max;
+    const VelocityInterval interval = jerk_aware_velocity_interval(v_prev, v_max, j_max, dt);
+    EXPECT_LE(interval.lo, v_prev);
+    EXPECT_GE(interval.hi, v_prev);
+    double v = interval.hi;
+    double a = (interval.hi - v_prev) / dt;
+    while (a > 0.0) {
+      a = std::max(0.0, a - j_max * dt);
+      v += a * dt;
+    }
+    EXPECT_LE(v, v_max + 1e-12);
+  }
+}
+
 TEST(VelocityInterval, IntersectionInPriorityNeverEmpties) {
   const VelocityInterval a{0.0, 1.0};
   const VelocityInterval inside = intersect_in_priority(a, {0.5, 2.0});

@@ -26,6 +26,11 @@ VelocityInterval position_interval(double position, double min, double max, doub
 /// (17): [−v_max, v_max].
 VelocityInterval velocity_interval(double v_max);
 
+/// (17) with the jerk limit looked ahead: the step u = v − v_prev toward a velocity limit is at
+/// most the u ≥ 0 with u + u²/(2 j_max Δt²) = v_max − v_prev (the velocity still gained while the
+/// acceleration u/Δt returns to 0 at the jerk limit), and mirrored for −v_max.
+VelocityInterval jerk_aware_velocity_interval(double v_prev, double v_max, double j_max, double dt);
+
 /// (18): [v_prev − a_max Δt, v_prev + a_max Δt].
 VelocityInterval acceleration_interval(double v_prev, double a_max, double dt);
 
