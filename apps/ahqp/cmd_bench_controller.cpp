@@ -37,18 +37,21 @@ int run_bench_controller(const std::string& layout_name, long ticks) {
   try {
     const ahqp::robot::RobotModel model = ahqp::robot::RobotModel::load(model_file);
     ahqp::controller::ReachScript script(model, layout);
-    std::vector<double> times;
+    std::vector<double> times, solve_times;
     times.reserve(static_cast<std::size_t>(ticks));
+    solve_times.reserve(static_cast<std::size_t>(ticks));
     long faults = 0, iteration_limits = 0;
     for (long k = 0; k < ticks; ++k) {
       const auto start = std::chrono::steady_clock::now();
       const ahqp::controller::TickStatus status = script.step();
       const auto stop = std::chrono::steady_clock::now();
       times.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+      solve_times.push_back(script.controller().data().solve_us);
       faults += ahqp::controller::is_fault(status) ? 1 : 0;
       iteration_limits += status == ahqp::controller::TickStatus::kSolverIterationLimit ? 1 : 0;
     }
     std::sort(times.begin(), times.end());
+    std::sort(solve_times.begin(), solve_times.end());
     const ahqp::controller::ControllerData& data = script.controller().data();
     nlohmann::json out;
     out["ticks"] = ticks;
@@ -58,6 +61,7 @@ int run_bench_controller(const std::string& layout_name, long ticks) {
     out["p999_us"] = percentile(times, 0.999);
     out["max_us"] = times.empty() ? 0.0 : times.back();
     out["active_inequality_ticks"] = data.active_inequality_ticks;
+    out["median_solve_us"] = percentile(solve_times, 0.5);  // the solver's share of the tick
     out["solver_iteration_limit_ticks"] = iteration_limits;
     out["fault_ticks"] = faults;
     out["rate_limited_ticks"] = data.rate_limited_ticks;
