@@ -223,6 +223,11 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
 bool Controller::update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& dq) {
   const robot::JointLimits& limits = model_.limits();
+  const Eigen::Index n = model_.num_joints();
+  if (q.size() != n || dq.size() != n) {
+    data_.status = TickStatus::kMeasurementOutOfRange;
+    return false;
+  }
   if (!all_finite(q) || !all_finite(dq)) {
     data_.status = TickStatus::kNonFiniteMeasurement;
     return false;

@@ -24,7 +24,7 @@ gtest_discover_tests(test_controller_config)
 # The example program is built with the project and run as a test.
 if(TARGET example_reach_and_yield)
   add_test(NAME example_reach_and_yield
-           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR}/models/panda/panda.xml)
+           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR})
 endif()
 
 # The supervisor's defaults against the physics plant.

@@ -261,6 +261,10 @@ TEST(ClosedLoop, OutOfRangeMeasurementLatchesTheSafeState) {
   EXPECT_TRUE(controller.data().safe_state);
   controller.reset(loop.q, loop.dq);
   EXPECT_EQ(controller.tick(loop.q, loop.dq), TickStatus::kOk);
+  // A measurement of the wrong size is refused the same way, never read out of bounds.
+  const Eigen::VectorXd short_q = loop.q.head(6);
+  EXPECT_EQ(controller.tick(short_q, loop.dq), TickStatus::kMeasurementOutOfRange);
+  EXPECT_TRUE(controller.data().tau.allFinite());
 }
 
 TEST(ClosedLoop, ClassicalLayoutTracksAnExternalReference) {
