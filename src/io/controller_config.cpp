@@ -1,3 +1,4 @@
+#include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/controller/default_stack.hpp>
 #include <ahqp/io/controller_config.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
@@ -264,8 +265,22 @@ ControllerConfig parse_controller_config(const std::string& yaml, const std::str
   if (root["gains"]) {
     const YAML::Node gains = root["gains"];
     r.require_map(gains, "gains");
-    r.check_keys(gains, "gains", {"K_qp", "K_qd"});
+    r.check_keys(gains, "gains", {"K_qp", "K_qd", "cartesian_stiffness"});
+    if (gains["K_qp"] && gains["cartesian_stiffness"]) {
+      r.fail(gains["cartesian_stiffness"], "gains.cartesian_stiffness",
+             "expected either K_qp or cartesian_stiffness, not both");
+    }
     if (gains["K_qp"]) settings.K_qp = r.vector(gains["K_qp"], "gains.K_qp", n, 0.0);
+    if (gains["cartesian_stiffness"]) {
+      // The diagonal joint stiffness that best realises this Cartesian stiffness at the home pose.
+      const Eigen::VectorXd k =
+          r.vector(gains["cartesian_stiffness"], "gains.cartesian_stiffness", 6, 1e-9);
+      robot::RobotData data(model);
+      robot::update(model, data, model.home(), Eigen::VectorXd::Zero(n));
+      Eigen::MatrixXd J(6, n);
+      robot::frame_jacobian(model, data, model.tool_frame(), J);
+      settings.K_qp = controller::fit_joint_stiffness(J, k.asDiagonal().toDenseMatrix()).K_qp;
+    }
     if (gains["K_qd"]) settings.K_qd = r.vector(gains["K_qd"], "gains.K_qd", n, 0.0);
   }
   if (root["supervisor"]) read_supervisor(r, root["supervisor"], settings.supervisor);

@@ -2,6 +2,7 @@
 // names the file, the line and what was expected.
 #include "panda_fixture.hpp"
 
+#include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/io/controller_config.hpp>
 
 #include <gtest/gtest.h>
@@ -37,6 +38,26 @@ TEST(ControllerConfig, ShippedExampleBuildsTheDefaultStackAndRuns) {
   for (int k = 0; k < 3000; ++k) ASSERT_FALSE(controller::is_fault(loop.step()));
   // The configured target (0.7, 0, 0.4) is reached.
   EXPECT_LT((controller.data().X_Wd.translation() - Eigen::Vector3d(0.7, 0.0, 0.4)).norm(), 1e-3);
+}
+
+TEST(ControllerConfig, CartesianStiffnessGivesTheFittedJointStiffness) {
+  // A diagonal K_x; the loaded K_qp must be the fit of controller::fit_joint_stiffness at home.
+  const ControllerConfig config = parse_controller_config(
+      "gains:\n  cartesian_stiffness: [2000, 2000, 2000, 150, 150, 150]\n", "s.yaml", panda());
+  robot::RobotData data(panda());
+  robot::update(panda(), data, panda().home(), Eigen::VectorXd::Zero(7));
+  Eigen::MatrixXd J(6, 7);
+  robot::frame_jacobian(panda(), data, panda().tool_frame(), J);
+  Eigen::VectorXd k(6);
+  k << 2000, 2000, 2000, 150, 150, 150;
+  const controller::JointStiffnessFit fit =
+      controller::fit_joint_stiffness(J, k.asDiagonal().toDenseMatrix());
+  EXPECT_LT((config.settings.K_qp - fit.K_qp).norm(), 1e-9 * fit.K_qp.norm());
+  EXPECT_TRUE((config.settings.K_qp.array() > 0.0).all());
+  EXPECT_NE(
+      error_of("gains: {K_qp: [1, 1, 1, 1, 1, 1, 1], cartesian_stiffness: [1, 1, 1, 1, 1, 1]}\n")
+          .find("not both"),
+      std::string::npos);
 }
 
 TEST(ControllerConfig, NoTasksGivesTheDefaultStack) {
