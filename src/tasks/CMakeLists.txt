@@ -1,0 +1,21 @@
+ahqp_add_library(tasks
+  SOURCES
+    tick_context.cpp
+    so3.cpp
+    velocity_interval.cpp
+    clik_task.cpp
+    target_task.cpp
+    posture_task.cpp
+    regularisation_task.cpp
+    joint_displacement_task.cpp
+    cartesian_motion_reduction_task.cpp
+    manipulability_task.cpp
+    obstacle_distance_task.cpp
+    yield_task.cpp
+    joint_limits_constraint.cpp
+    cartesian_limits_constraint.cpp
+    torque_limits_constraint.cpp
+    cartesian_half_space_constraint.cpp
+    kinematic_loop_constraint.cpp
+    chain_half_space_constraint.cpp
+  PUBLIC_DEPS ahqp::solver ahqp::robot Eigen3::Eigen)
