@@ -26,23 +26,40 @@ struct SnapshotRenderer::Impl {
   }
 };
 
+void SnapshotRenderer::check_size() const {
+  if (settings_.width < 16 || settings_.height < 16 || settings_.width > 4096 ||
+      settings_.height > 4096) {
+    throw RenderError("snapshot size " + std::to_string(settings_.width) + "x" +
+                      std::to_string(settings_.height) + " is outside 16..4096 pixels");
+  }
+}
+
 SnapshotRenderer::SnapshotRenderer(const std::filesystem::path& scene_file,
                                    const SnapshotSettings& settings)
     : settings_(settings), impl_(std::make_unique<Impl>()) {
-  if (settings.width < 16 || settings.height < 16 || settings.width > 4096 ||
-      settings.height > 4096) {
-    throw RenderError("snapshot size " + std::to_string(settings.width) + "x" +
-                      std::to_string(settings.height) + " is outside 16..4096 pixels");
-  }
+  check_size();
   if (!std::filesystem::exists(scene_file)) {
     throw RenderError(scene_file.string() + ": no such scene file");
   }
   char error[1000] = "";
   impl_->model = mj_loadXML(scene_file.c_str(), nullptr, error, sizeof error);
   if (!impl_->model) throw RenderError(scene_file.string() + ": " + error);
-  impl_->model->vis.global.offwidth = std::max(impl_->model->vis.global.offwidth, settings.width);
+  set_up(scene_file.string());
+}
+
+SnapshotRenderer::SnapshotRenderer(const mjModel_* model, const SnapshotSettings& settings)
+    : settings_(settings), impl_(std::make_unique<Impl>()) {
+  check_size();
+  if (!model) throw RenderError("snapshot: no model given");
+  impl_->model = mj_copyModel(nullptr, model);
+  if (!impl_->model) throw RenderError("snapshot: cannot copy the model");
+  set_up("the given model");
+}
+
+void SnapshotRenderer::set_up(const std::string& what) {
+  impl_->model->vis.global.offwidth = std::max(impl_->model->vis.global.offwidth, settings_.width);
   impl_->model->vis.global.offheight =
-      std::max(impl_->model->vis.global.offheight, settings.height);
+      std::max(impl_->model->vis.global.offheight, settings_.height);
   impl_->data = mj_makeData(impl_->model);
 
   mjv_defaultScene(&impl_->scene);
@@ -54,9 +71,9 @@ SnapshotRenderer::SnapshotRenderer(const std::filesystem::path& scene_file,
   mjr_makeContext(impl_->model, &impl_->context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
   if (impl_->context.currentBuffer != mjFB_OFFSCREEN) {
-    throw RenderError(scene_file.string() + ": the OpenGL context has no offscreen buffer");
+    throw RenderError(what + ": the OpenGL context has no offscreen buffer");
   }
-  const CameraSettings& c = settings.camera;
+  const CameraSettings& c = settings_.camera;
   impl_->camera.type = mjCAMERA_FREE;
   for (int i = 0; i < 3; ++i) impl_->camera.lookat[i] = c.lookat[i];
   impl_->camera.distance = c.distance;

@@ -21,7 +21,7 @@ target_compile_definitions(test_sim_plant_realtime PRIVATE ${_sim_test_definitio
 gtest_discover_tests(test_sim_plant_realtime)
 
 # Closed-loop tests against the controller's own robot model (the robot layer's target).
-if(TARGET ahqp::robot)
+if(TARGET ahqp::robot AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_plant_control.cpp")
   add_executable(test_sim_plant_control test_plant_control.cpp)
   target_link_libraries(test_sim_plant_control PRIVATE ahqp::sim ahqp::robot GTest::gtest_main)
   target_compile_definitions(test_sim_plant_control PRIVATE ${_sim_test_definitions})

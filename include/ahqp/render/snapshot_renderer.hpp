@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+struct mjModel_;
 
 namespace ahqp::render {
 
@@ -44,6 +47,9 @@ class SnapshotRenderer {
   /// Loads its own copy of `scene_file` (MJCF). Throws RenderError naming the file.
   explicit SnapshotRenderer(const std::filesystem::path& scene_file,
                             const SnapshotSettings& settings = {});
+  /// Renders its own copy of an already loaded MuJoCo model (e.g. a simulated plant's, whose scene
+  /// is composed before loading). Throws RenderError when no context can be made.
+  explicit SnapshotRenderer(const mjModel_* model, const SnapshotSettings& settings = {});
   ~SnapshotRenderer();
   SnapshotRenderer(const SnapshotRenderer&) = delete;
   SnapshotRenderer& operator=(const SnapshotRenderer&) = delete;
@@ -63,6 +69,8 @@ class SnapshotRenderer {
 
  private:
   struct Impl;
+  void check_size() const;
+  void set_up(const std::string& what);  // context, scene and camera for impl_->model
   SnapshotSettings settings_;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,81 @@
+// `ahqp check LOG.csv [--limits FILE] [--model FILE]`: replays a run's log against the robot's
+// limits (DESIGN.md's limits rule, docs/limits.md) and prints the report as JSON. The exit status
+// is 0 when the log could be checked (violations or not), 1 on bad input.
+#include "command_registry.hpp"
+
+#include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/analysis/run_log.hpp>
+#include <ahqp/robot/robot_model.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace {
+
+struct CheckOptions {
+  std::string log;
+  std::string limits;
+  std::string model;
+};
+
+nlohmann::ordered_json check(const CheckOptions& options) {
+  using namespace ahqp;
+  const std::filesystem::path model_file =
+      options.model.empty()
+          ? std::filesystem::path(cli::source_dir()) / "models" / "panda" / "panda.xml"
+          : std::filesystem::path(options.model);
+  const robot::RobotModel model = robot::RobotModel::load(model_file, options.limits);
+  const analysis::RunLog log = analysis::read_run_log(options.log);
+  if (log.num_joints != model.num_joints()) {
+    throw std::runtime_error(options.log + " has " + std::to_string(log.num_joints) +
+                             " joints, the model " + model_file.string() + " has " +
+                             std::to_string(model.num_joints()));
+  }
+  const analysis::LimitCheckReport report = analysis::check_limits(log, model.limits());
+  nlohmann::ordered_json out;
+  out["ticks"] = report.ticks;
+  out["violations"] = nlohmann::ordered_json::array();
+  for (const analysis::LimitViolation& v : report.violations) {
+    nlohmann::ordered_json item;
+    item["tick"] = v.tick;
+    item["joint"] = v.joint;
+    item["joint_name"] =
+        v.joint >= 0 ? model.joint_names()[static_cast<std::size_t>(v.joint)] : std::string("tool");
+    item["quantity"] = v.quantity;
+    item["value"] = v.value;
+    item["limit"] = v.limit;
+    item["excess"] = v.excess;
+    out["violations"].push_back(item);
+  }
+  out["violation_count"] = report.violation_count;
+  out["max_excess"] = report.max_excess;
+  out["tau_saturated_ticks"] = report.tau_saturated_ticks;
+  out["rate_limited_ticks"] = report.rate_limited_ticks;
+  out["measured_velocity_over_limit_ticks"] = report.measured_velocity_over_limit_ticks;
+  return out;
+}
+
+const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) {
+  auto options = std::make_shared<CheckOptions>();
+  CLI::App* command =
+      root.add_subcommand("check", "Replay a run's log.csv against the robot's limits (JSON)");
+  command->add_option("LOG", options->log, "The run's log.csv")->required();
+  command->add_option("--limits", options->limits,
+                      "Limits file (default: limits.yaml beside the model)");
+  command->add_option("--model", options->model,
+                      "Robot model for the joint ranges (default: models/panda/panda.xml)");
+  command->callback([options, &exit_code] {
+    try {
+      std::printf("%s\n", check(*options).dump(2).c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ahqp check: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+});
+
+}  // namespace

@@ -1,0 +1,29 @@
+// `ahqp demo [--out DIR]`: runs the default scenario (scenarios/lift.yaml, with its baseline) with
+// the robot model shipped in the repository the binary was built from.
+#include "command_registry.hpp"
+#include "scenario_command.hpp"
+
+#include <memory>
+
+namespace {
+
+struct DemoOptions {
+  std::string out = "ahqp-demo";
+  bool baseline = true;
+};
+
+const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) {
+  auto options = std::make_shared<DemoOptions>();
+  CLI::App* command =
+      root.add_subcommand("demo", "Run the lift demo (scenarios/lift.yaml) into ./ahqp-demo/");
+  command->add_option("--out", options->out, "Output folder (default: ahqp-demo)");
+  command->add_flag("!--no-baseline", options->baseline, "Skip the fixed-stiffness baseline");
+  command->callback([options, &exit_code] {
+    const std::filesystem::path file =
+        std::filesystem::path(ahqp::cli::source_dir()) / "scenarios" / "lift.yaml";
+    exit_code =
+        ahqp::cli::run_scenario_command("ahqp demo", file, options->out, options->baseline, {});
+  });
+});
+
+}  // namespace

@@ -1,0 +1,69 @@
+// Runs a scenario: the plant and the controller (separate model instances) at the control rate,
+// the person's force and the pushes applied at the tool point, scene events, the log.
+#pragma once
+
+#include <ahqp/analysis/run_log.hpp>
+#include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/robot/joint_limits.hpp>
+#include <ahqp/scenario/scenario.hpp>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ahqp::scenario {
+
+struct RunOptions {
+  /// The baseline: the same scenario with the supervisor off (the robot keeps its stiffness).
+  bool baseline = false;
+  /// Replaces the scenario's seed (noise, mass perturbation, seeded placements).
+  std::optional<std::uint64_t> seed;
+  /// Called about every 1 % of the simulated time with the fraction done (0..1].
+  std::function<void(double)> progress;
+};
+
+/// The plant's full position vector (qpos: arm, objects) at one instant, for a snapshot.
+struct SceneState {
+  std::string name;
+  double t = 0.0;
+  Eigen::VectorXd qpos;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< the target of (12) at that instant
+  std::optional<Eigen::Vector3d> hand;               ///< the person's hand, when grasping
+};
+
+/// What the box-filling figures need, from the plant (true state).
+struct BoxFillingRecord {
+  /// Along the long axis (x in W): the far wall's inner face and each item's centre.
+  double far_wall_x = 0.0;
+  std::vector<double> items_x_start, items_x_end;
+  std::vector<double> items_z_end;     ///< to tell an item that left the container
+  std::vector<bool> items_inside_end;  ///< within the container's inner footprint at the end
+  double peak_contact_force = 0.0;     ///< N, see docs/scenarios.md
+};
+
+struct RunResult {
+  std::uint64_t seed = 1;
+  bool baseline = false;
+  analysis::RunLog log;
+  robot::JointLimits limits;  ///< the controller model's limits (positions from the model)
+  std::vector<controller::SwitchEvent> switches;
+  /// Per tick: ‖τ − g(q)‖∞ with g of the controller's model at the measured q (N·m).
+  std::vector<double> tau_dev;
+  std::vector<SceneState> scenes;  ///< requested snapshots, then grasp/release, switches, end
+  BoxFillingRecord box;
+  double wall_time_s = 0.0;
+  double max_solve_us = 0.0;
+  /// Empty when the run completed; otherwise what stopped it (plant fault) and when.
+  std::string failure;
+};
+
+/// Runs the scenario for its duration. Throws std::runtime_error (naming the file) when the model,
+/// the scene or the settings cannot be set up; a plant fault during the run ends it early and is
+/// reported in RunResult::failure.
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
+
+}  // namespace ahqp::scenario

@@ -1,0 +1,12 @@
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(NOT TARGET ahqp::controller)
+  message(STATUS "ahqp: scenario layer skipped (no controller yet)")
+  return()
+endif()
+ahqp_add_library(scenario
+  SOURCES scenario_file.cpp scenario_stack.cpp scenario_runner.cpp scenario_metrics.cpp
+          scenario_outputs.cpp
+  PUBLIC_DEPS ahqp::controller ahqp::sim ahqp::analysis ahqp::render
+  PRIVATE_DEPS mujoco::mujoco yaml-cpp nlohmann_json::nlohmann_json)

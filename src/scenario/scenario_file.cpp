@@ -1,0 +1,493 @@
+#include <ahqp/scenario/scenario_file.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ahqp::scenario {
+namespace {
+
+// Reads one YAML file; every error names the file and the node's line and column.
+class Reader {
+ public:
+  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
+    std::ostringstream out;
+    out << file_.string();
+    const YAML::Mark mark = node.Mark();
+    if (mark.line >= 0) out << ':' << mark.line + 1 << ':' << mark.column + 1;
+    out << ": " << what;
+    throw ScenarioError(out.str());
+  }
+
+  // A map whose keys must all be in `allowed`.
+  void expect_map(const YAML::Node& node, const std::string& name,
+                  std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) fail(node, "'" + name + "' must be a map");
+    for (const auto& item : node) {
+      const std::string key = item.first.Scalar();
+      bool known = false;
+      for (const char* a : allowed) known = known || key == a;
+      if (!known) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(item.first,
+             "unknown key '" + key + "' in '" + name + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& name, double min = -kInf,
+                double max = kInf) const {
+    if (!node.IsScalar()) fail(node, "'" + name + "' must be a number");
+    double value = 0.0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, "'" + name + "' must be a number, not '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(value)) fail(node, "'" + name + "' must be finite");
+    if (value < min || value > max) {
+      std::ostringstream range;
+      range << "'" << name << "' = " << value << " is outside [" << min << ", " << max << "]";
+      fail(node, range.str());
+    }
+    return value;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& name) const {
+    if (!node.IsScalar()) fail(node, "'" + name + "' must be true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(node, "'" + name + "' must be true or false, not '" + node.Scalar() + "'");
+    }
+  }
+
+  std::string text(const YAML::Node& node, const std::string& name) const {
+    if (!node.IsScalar()) fail(node, "'" + name + "' must be a string");
+    return node.Scalar();
+  }
+
+  // A list of numbers; `size` < 0 accepts any non-zero length.
+  Eigen::VectorXd vector(const YAML::Node& node, const std::string& name, int size,
+                         double min = -kInf) const {
+    if (!node.IsSequence()) fail(node, "'" + name + "' must be a list of numbers");
+    if ((size >= 0 && static_cast<int>(node.size()) != size) || node.size() == 0) {
+      fail(node, "'" + name + "' has " + std::to_string(node.size()) + " entries, expected " +
+                     (size >= 0 ? std::to_string(size) : std::string("at least one")));
+    }
+    Eigen::VectorXd v(static_cast<int>(node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      v(static_cast<int>(i)) = number(node[i], name + "[" + std::to_string(i) + "]", min);
+    }
+    return v;
+  }
+
+  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& name) const {
+    return vector(node, name, 3);
+  }
+
+  std::filesystem::path path(const YAML::Node& node, const std::string& name) const {
+    std::filesystem::path p = text(node, name);
+    if (p.is_relative()) p = file_.parent_path() / p;
+    p = p.lexically_normal();
+    if (!std::filesystem::exists(p)) fail(node, "'" + name + "': no such file " + p.string());
+    return p;
+  }
+
+  template <typename Enum>
+  Enum choice(const YAML::Node& node, const std::string& name,
+              std::initializer_list<std::pair<const char*, Enum>> options) const {
+    const std::string value = text(node, name);
+    std::string list;
+    for (const auto& [word, e] : options) {
+      if (value == word) return e;
+      list += std::string(list.empty() ? "" : ", ") + word;
+    }
+    fail(node, "'" + name + "' = '" + value + "', expected one of: " + list);
+  }
+
+  const std::filesystem::path& file() const { return file_; }
+
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ private:
+  std::filesystem::path file_;
+};
+
+constexpr double kInf = Reader::kInf;
+
+Eigen::Quaterniond read_quaternion(const Reader& r, const YAML::Node& node,
+                                   const std::string& name) {
+  const Eigen::VectorXd v = r.vector(node, name, 4);
+  if (v.norm() < 1e-9) r.fail(node, "'" + name + "' must be a non-zero quaternion [w, x, y, z]");
+  return Eigen::Quaterniond(v(0), v(1), v(2), v(3)).normalized();
+}
+
+TargetEvent read_target(const Reader& r, const YAML::Node& node, const std::string& name,
+                        bool timed) {
+  if (timed) {
+    r.expect_map(node, name, {"t", "position", "orientation"});
+  } else {
+    r.expect_map(node, name, {"position", "orientation"});
+  }
+  TargetEvent event;
+  if (timed) {
+    if (!node["t"]) r.fail(node, "'" + name + "' needs 't'");
+    event.t = r.number(node["t"], name + ".t", 0.0);
+  }
+  if (!node["position"]) r.fail(node, "'" + name + "' needs 'position' [x, y, z]");
+  event.position = r.vector3(node["position"], name + ".position");
+  if (node["orientation"]) {
+    event.orientation = read_quaternion(r, node["orientation"], name + ".orientation");
+  }
+  return event;
+}
+
+void read_robot(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "robot", {"model", "limits", "initial_q"});
+  if (!node["model"]) r.fail(node, "'robot' needs 'model' (the robot's MJCF file)");
+  s.robot_model = r.path(node["model"], "robot.model");
+  if (node["limits"]) s.robot_limits = r.path(node["limits"], "robot.limits");
+  if (node["initial_q"]) s.initial_q = r.vector(node["initial_q"], "robot.initial_q", -1);
+}
+
+void read_plant(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "plant",
+               {"scene", "substeps", "integrator", "noise", "payload", "link_mass_scale",
+                "link_mass_random_fraction", "gaz_friction", "gaz_friction_scale", "frictionloss"});
+  sim::PlantSettings& p = s.plant;
+  if (!node["scene"]) r.fail(node, "'plant' needs 'scene' (the plant's MJCF scene file)");
+  p.scene_file = r.path(node["scene"], "plant.scene");
+  if (node["substeps"])
+    p.substeps = static_cast<int>(r.number(node["substeps"], "plant.substeps", 1, 100));
+  if (node["integrator"]) {
+    p.integrator = r.choice<sim::PlantIntegrator>(
+        node["integrator"], "plant.integrator",
+        {{"euler", sim::PlantIntegrator::kEuler}, {"implicit", sim::PlantIntegrator::kImplicit}});
+  }
+  if (const YAML::Node noise = node["noise"]) {
+    r.expect_map(noise, "plant.noise", {"q_stddev", "dq_stddev"});
+    if (noise["q_stddev"])
+      p.noise.q_stddev = r.number(noise["q_stddev"], "plant.noise.q_stddev", 0.0);
+    if (noise["dq_stddev"])
+      p.noise.dq_stddev = r.number(noise["dq_stddev"], "plant.noise.dq_stddev", 0.0);
+  }
+  sim::PlantPerturbation& pert = p.perturbation;
+  if (const YAML::Node payload = node["payload"]) {
+    r.expect_map(payload, "plant.payload", {"mass", "com"});
+    if (payload["mass"]) pert.payload.mass = r.number(payload["mass"], "plant.payload.mass", 0.0);
+    if (payload["com"]) pert.payload.com = r.vector3(payload["com"], "plant.payload.com");
+  }
+  if (const YAML::Node scale = node["link_mass_scale"]) {
+    const Eigen::VectorXd v = r.vector(scale, "plant.link_mass_scale", -1, 0.0);
+    pert.link_mass_scale.assign(v.data(), v.data() + v.size());
+  }
+  if (node["link_mass_random_fraction"]) {
+    pert.link_mass_random_fraction =
+        r.number(node["link_mass_random_fraction"], "plant.link_mass_random_fraction", 0.0, 0.9);
+  }
+  if (node["gaz_friction"])
+    pert.gaz_friction = r.boolean(node["gaz_friction"], "plant.gaz_friction");
+  if (node["gaz_friction_scale"]) {
+    pert.gaz_friction_scale = r.number(node["gaz_friction_scale"], "plant.gaz_friction_scale", 0.0);
+  }
+  if (const YAML::Node loss = node["frictionloss"]) {
+    const Eigen::VectorXd v = r.vector(loss, "plant.frictionloss", -1, 0.0);
+    pert.frictionloss.assign(v.data(), v.data() + v.size());
+  }
+}
+
+void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "controller",
+               {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation",
+                "yield_gain", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
+                "torque_limits_scale", "supervisor"});
+  ControllerSection& c = s.controller;
+  if (node["m"]) {
+    const double m = r.number(node["m"], "controller.m");
+    if (m != 3.0 && m != 6.0) r.fail(node["m"], "'controller.m' must be 3 or 6");
+    c.m = static_cast<int>(m);
+  }
+  if (node["K_qp"]) c.K_qp = r.vector(node["K_qp"], "controller.K_qp", -1, 0.0);
+  if (node["K_qd"]) c.K_qd = r.vector(node["K_qd"], "controller.K_qd", -1, 0.0);
+  if (node["clik_gain"]) c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0);
+  if (const YAML::Node t = node["target"]) {
+    r.expect_map(t, "controller.target",
+                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time"});
+    if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0);
+    if (t["max_linear_speed"]) {
+      c.target.max_linear_speed =
+          r.number(t["max_linear_speed"], "controller.target.max_linear_speed", 0.0);
+    }
+    if (t["max_angular_speed"]) {
+      c.target.max_angular_speed =
+          r.number(t["max_angular_speed"], "controller.target.max_angular_speed", 0.0);
+    }
+    if (t["smoothing_time"]) {
+      c.target.smoothing_time =
+          r.number(t["smoothing_time"], "controller.target.smoothing_time", 0.0);
+    }
+  }
+  if (node["posture_gain"])
+    c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0);
+  if (node["regularisation"]) {
+    c.regularisation = r.number(node["regularisation"], "controller.regularisation", 0.0);
+  }
+  if (node["yield_gain"]) c.yield_gain = r.number(node["yield_gain"], "controller.yield_gain", 0.0);
+  if (node["fade_time"])
+    c.fade_time = r.number(node["fade_time"], "controller.fade_time", 0.0, 10.0);
+  if (const YAML::Node box = node["box"]) {
+    r.expect_map(box, "controller.box", {"min", "max"});
+    if (!box["min"] || !box["max"]) r.fail(box, "'controller.box' needs 'min' and 'max' [x, y, z]");
+    c.cartesian.p_min = r.vector3(box["min"], "controller.box.min");
+    c.cartesian.p_max = r.vector3(box["max"], "controller.box.max");
+    if ((c.cartesian.p_min.array() >= c.cartesian.p_max.array()).any()) {
+      r.fail(box, "'controller.box': every min must be below its max");
+    }
+  }
+  if (node["xdot_max"])
+    c.cartesian.xdot_max = r.vector(node["xdot_max"], "controller.xdot_max", 6, 0.0);
+  if (node["xddot_max"]) {
+    c.cartesian.xddot_max = r.vector(node["xddot_max"], "controller.xddot_max", 6, 0.0);
+  }
+  if (node["joint_limits_scale"]) {
+    c.joint_limits_scale =
+        r.number(node["joint_limits_scale"], "controller.joint_limits_scale", 0.01, 1.0);
+  }
+  if (node["torque_limits_scale"]) {
+    c.torque_limits_scale =
+        r.number(node["torque_limits_scale"], "controller.torque_limits_scale", 0.0, 1.0);
+  }
+  if (const YAML::Node sup = node["supervisor"]) {
+    r.expect_map(sup, "controller.supervisor",
+                 {"enabled", "threshold", "release", "dwell_on", "dwell_off"});
+    controller::SupervisorSettings& v = c.supervisor;
+    if (sup["enabled"]) v.enabled = r.boolean(sup["enabled"], "controller.supervisor.enabled");
+    if (sup["threshold"])
+      v.threshold = r.number(sup["threshold"], "controller.supervisor.threshold", 0.0);
+    if (sup["release"]) v.release = r.number(sup["release"], "controller.supervisor.release", 0.0);
+    if (sup["dwell_on"])
+      v.dwell_on = r.number(sup["dwell_on"], "controller.supervisor.dwell_on", 0.0);
+    if (sup["dwell_off"])
+      v.dwell_off = r.number(sup["dwell_off"], "controller.supervisor.dwell_off", 0.0);
+    if (!(v.release < v.threshold)) {
+      r.fail(sup, "'controller.supervisor': release must be below threshold");
+    }
+  }
+}
+
+void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "human",
+               {"grasp_time", "release_time", "stiffness", "damping", "force_limit", "relative",
+                "interpolation", "waypoints"});
+  sim::HumanHandSettings h;
+  if (!node["grasp_time"]) r.fail(node, "'human' needs 'grasp_time'");
+  h.grasp_time = r.number(node["grasp_time"], "human.grasp_time", 0.0);
+  if (node["release_time"])
+    h.release_time = r.number(node["release_time"], "human.release_time", 0.0);
+  if (node["stiffness"]) h.stiffness = r.number(node["stiffness"], "human.stiffness", 0.0);
+  if (node["damping"]) h.damping = r.number(node["damping"], "human.damping", 0.0);
+  if (node["force_limit"]) h.force_limit = r.number(node["force_limit"], "human.force_limit", 0.0);
+  if (node["relative"]) h.relative_to_grasp = r.boolean(node["relative"], "human.relative");
+  if (node["interpolation"]) {
+    h.interpolation = r.choice<sim::HandInterpolation>(
+        node["interpolation"], "human.interpolation",
+        {{"smooth", sim::HandInterpolation::kSmooth}, {"linear", sim::HandInterpolation::kLinear}});
+  }
+  const YAML::Node points = node["waypoints"];
+  if (!points || !points.IsSequence() || points.size() == 0) {
+    r.fail(points ? points : node, "'human.waypoints' must be a non-empty list of {t, p}");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string name = "human.waypoints[" + std::to_string(i) + "]";
+    r.expect_map(points[i], name, {"t", "p"});
+    if (!points[i]["t"] || !points[i]["p"]) r.fail(points[i], "'" + name + "' needs 't' and 'p'");
+    sim::HandWaypoint w;
+    w.t = r.number(points[i]["t"], name + ".t", 0.0);
+    w.p = r.vector3(points[i]["p"], name + ".p");
+    if (!h.waypoints.empty() && !(w.t > h.waypoints.back().t)) {
+      r.fail(points[i]["t"], "'" + name + ".t' must be after the previous waypoint's");
+    }
+    h.waypoints.push_back(w);
+  }
+  if (!(h.release_time > h.grasp_time)) {
+    r.fail(node, "'human.release_time' must be after 'human.grasp_time'");
+  }
+  const std::string problem = h.validate();
+  if (!problem.empty()) r.fail(node, "'human': " + problem);
+  s.human = h;
+}
+
+void read_disturbances(const Reader& r, const YAML::Node& node, Scenario& s) {
+  if (!node.IsSequence()) r.fail(node, "'disturbances' must be a list of pushes");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string name = "disturbances[" + std::to_string(i) + "]";
+    const YAML::Node d = node[i];
+    r.expect_map(d, name, {"t", "duration", "direction", "magnitude", "profile"});
+    if (!d["t"] || !d["duration"] || !d["direction"] || !d["magnitude"]) {
+      r.fail(d, "'" + name + "' needs 't', 'duration', 'direction' and 'magnitude'");
+    }
+    sim::ForceImpulse f;
+    f.start_time = r.number(d["t"], name + ".t", 0.0);
+    f.duration = r.number(d["duration"], name + ".duration", 1e-6);
+    f.direction = r.vector3(d["direction"], name + ".direction");
+    if (f.direction.norm() < 1e-9)
+      r.fail(d["direction"], "'" + name + ".direction' must be non-zero");
+    f.magnitude = r.number(d["magnitude"], name + ".magnitude", 0.0);
+    if (d["profile"]) {
+      f.profile = r.choice<sim::ImpulseProfile>(d["profile"], name + ".profile",
+                                                {{"half_sine", sim::ImpulseProfile::kHalfSine},
+                                                 {"rectangle", sim::ImpulseProfile::kRectangle}});
+    }
+    s.disturbances.push_back(f);
+  }
+}
+
+void read_grasps(const Reader& r, const YAML::Node& node, Scenario& s) {
+  if (!node.IsSequence()) r.fail(node, "'grasps' must be a list of {t, object, action}");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string name = "grasps[" + std::to_string(i) + "]";
+    const YAML::Node g = node[i];
+    r.expect_map(g, name, {"t", "object", "action", "payload"});
+    if (!g["t"] || !g["object"] || !g["action"]) {
+      r.fail(g, "'" + name + "' needs 't', 'object' and 'action'");
+    }
+    GraspEvent e;
+    e.t = r.number(g["t"], name + ".t", 0.0);
+    e.object = r.text(g["object"], name + ".object");
+    e.attach =
+        r.choice<bool>(g["action"], name + ".action", {{"attach", true}, {"release", false}});
+    if (g["payload"]) e.payload = r.boolean(g["payload"], name + ".payload");
+    s.grasps.push_back(e);
+  }
+}
+
+void read_box_filling(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "box_filling",
+               {"far_wall_geom", "items", "item1_x_range", "item_half_length"});
+  BoxFillingSection& b = s.box_filling;
+  if (node["far_wall_geom"])
+    b.far_wall_geom = r.text(node["far_wall_geom"], "box_filling.far_wall_geom");
+  if (const YAML::Node items = node["items"]) {
+    if (!items.IsSequence()) r.fail(items, "'box_filling.items' must be a list of body names");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      b.items.push_back(r.text(items[i], "box_filling.items[" + std::to_string(i) + "]"));
+    }
+  }
+  if (node["item1_x_range"]) {
+    const Eigen::VectorXd v = r.vector(node["item1_x_range"], "box_filling.item1_x_range", 2);
+    if (v(0) > v(1))
+      r.fail(node["item1_x_range"], "'box_filling.item1_x_range' must be [min, max]");
+    b.item1_x_min = v(0);
+    b.item1_x_max = v(1);
+  }
+  if (node["item_half_length"]) {
+    b.item_half_length = r.number(node["item_half_length"], "box_filling.item_half_length", 0.0);
+  }
+}
+
+void read_outputs(const Reader& r, const YAML::Node& node, Scenario& s) {
+  r.expect_map(node, "outputs", {"plots", "snapshots"});
+  if (node["plots"]) s.plots = r.boolean(node["plots"], "outputs.plots");
+  if (const YAML::Node snaps = node["snapshots"]) {
+    if (!snaps.IsSequence()) r.fail(snaps, "'outputs.snapshots' must be a list of {name, t}");
+    for (std::size_t i = 0; i < snaps.size(); ++i) {
+      const std::string name = "outputs.snapshots[" + std::to_string(i) + "]";
+      r.expect_map(snaps[i], name, {"name", "t"});
+      if (!snaps[i]["name"] || !snaps[i]["t"])
+        r.fail(snaps[i], "'" + name + "' needs 'name' and 't'");
+      SnapshotRequest q;
+      q.name = r.text(snaps[i]["name"], name + ".name");
+      q.t = r.number(snaps[i]["t"], name + ".t");
+      s.snapshots.push_back(q);
+    }
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::kGeneric:
+      return "generic";
+    case ScenarioKind::kLift:
+      return "lift";
+    case ScenarioKind::kReachInterrupted:
+      return "reach-interrupted";
+    case ScenarioKind::kBoxFilling:
+      return "box-filling";
+    case ScenarioKind::kDisturbance:
+      return "disturbance";
+    case ScenarioKind::kReachBox:
+      return "reach-box";
+  }
+  return "unknown";
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file))
+    throw ScenarioError(file.string() + ": no such scenario file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")");
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file.string() + ": cannot read (" + e.msg + ")");
+  }
+  const Reader r(file);
+  if (!root.IsMap()) r.fail(root, "a scenario file must be a map of sections");
+  r.expect_map(
+      root, "the scenario",
+      {"name", "kind", "description", "duration", "seed", "robot", "plant", "controller", "target",
+       "target_events", "human", "disturbances", "tool_point", "grasps", "box_filling", "outputs"});
+  Scenario s;
+  s.file = file;
+  if (!root["name"]) r.fail(root, "the scenario needs 'name'");
+  s.name = r.text(root["name"], "name");
+  if (root["kind"]) {
+    s.kind = r.choice<ScenarioKind>(root["kind"], "kind",
+                                    {{"generic", ScenarioKind::kGeneric},
+                                     {"lift", ScenarioKind::kLift},
+                                     {"reach-interrupted", ScenarioKind::kReachInterrupted},
+                                     {"box-filling", ScenarioKind::kBoxFilling},
+                                     {"disturbance", ScenarioKind::kDisturbance},
+                                     {"reach-box", ScenarioKind::kReachBox}});
+  }
+  if (root["description"]) s.description = r.text(root["description"], "description");
+  if (!root["duration"]) r.fail(root, "the scenario needs 'duration' (s)");
+  s.duration = r.number(root["duration"], "duration", 1e-3, 3600.0);
+  if (root["seed"]) s.seed = static_cast<std::uint64_t>(r.number(root["seed"], "seed", 0.0, 1e15));
+  if (!root["robot"]) r.fail(root, "the scenario needs a 'robot' section");
+  read_robot(r, root["robot"], s);
+  if (!root["plant"]) r.fail(root, "the scenario needs a 'plant' section");
+  read_plant(r, root["plant"], s);
+  if (root["controller"]) read_controller(r, root["controller"], s);
+  if (root["target"]) s.initial_target = read_target(r, root["target"], "target", false);
+  if (const YAML::Node events = root["target_events"]) {
+    if (!events.IsSequence()) r.fail(events, "'target_events' must be a list of {t, position}");
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      s.target_events.push_back(
+          read_target(r, events[i], "target_events[" + std::to_string(i) + "]", true));
+    }
+  }
+  if (root["human"]) read_human(r, root["human"], s);
+  if (root["disturbances"]) read_disturbances(r, root["disturbances"], s);
+  if (root["tool_point"]) s.tool_point = r.text(root["tool_point"], "tool_point");
+  if (root["grasps"]) read_grasps(r, root["grasps"], s);
+  if (root["box_filling"]) read_box_filling(r, root["box_filling"], s);
+  if (root["outputs"]) read_outputs(r, root["outputs"], s);
+  (void)kInf;
+  return s;
+}
+
+}  // namespace ahqp::scenario

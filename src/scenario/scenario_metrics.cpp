@@ -1,0 +1,296 @@
+#include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/scenario/scenario_metrics.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace ahqp::scenario {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Samples of a run by time (the log's t, one row per tick).
+class Series {
+ public:
+  explicit Series(const RunResult& run) : run_(run), samples_(run.log.samples) {}
+
+  long size() const { return static_cast<long>(samples_.size()); }
+  bool empty() const { return samples_.empty(); }
+  double dt() const { return size() > 1 ? samples_[1].t - samples_[0].t : 1e-3; }
+  /// Index of the first sample at or after t (clamped to the run).
+  long at(double t) const {
+    if (empty()) return 0;
+    const long k = static_cast<long>(std::ceil((t - samples_.front().t) / dt() - 1e-6));
+    return std::clamp(k, 0L, size() - 1);
+  }
+  Eigen::Vector3d position(long k) const { return samples_[k].x_a.head<3>(); }
+  Eigen::Vector3d reference(long k) const { return samples_[k].x_d.head<3>(); }
+  double force(long k) const { return samples_[k].f_h.norm(); }
+  double tau_dev(long k) const { return run_.tau_dev[static_cast<std::size_t>(k)]; }
+
+  template <typename F>
+  double max_over(long from, long to, F f) const {
+    double best = 0.0;
+    for (long k = from; k < to; ++k) best = std::max(best, f(k));
+    return best;
+  }
+  template <typename F>
+  double mean_over(long from, long to, F f) const {
+    if (to <= from) return 0.0;
+    double sum = 0.0;
+    for (long k = from; k < to; ++k) sum += f(k);
+    return sum / static_cast<double>(to - from);
+  }
+
+ private:
+  const RunResult& run_;
+  const std::vector<analysis::RunLogSample>& samples_;
+};
+
+Json vector_json(const Eigen::Vector3d& v) {
+  return Json::array({v.x(), v.y(), v.z()});
+}
+
+Json common_metrics(const Scenario& scenario, const RunResult& run) {
+  const analysis::LimitCheckReport report = analysis::check_limits(run.log, run.limits);
+  const Series s(run);
+  const double simulated = s.empty() ? 0.0 : s.size() * s.dt();
+  Json m;
+  m["scenario"] = scenario.name;
+  m["kind"] = std::string(to_string(scenario.kind));
+  m["duration_s"] = simulated;
+  m["ticks"] = s.size();
+  m["realtime_factor"] = run.wall_time_s > 0.0 ? simulated / run.wall_time_s : 0.0;
+  m["wall_time_s"] = run.wall_time_s;
+  m["max_limit_violation"] = report.max_excess;
+  m["limit_violations"] = report.violation_count;
+  m["tau_saturated_ticks"] = report.tau_saturated_ticks;
+  m["rate_limited_ticks"] = report.rate_limited_ticks;
+  m["measured_velocity_over_limit_ticks"] = report.measured_velocity_over_limit_ticks;
+  m["max_solve_us"] = run.max_solve_us;
+  Json switches = Json::array();
+  for (const controller::SwitchEvent& e : run.switches) {
+    switches.push_back({{"t", e.t}, {"to", std::string(to_string(e.to))}, {"e_q", e.e_q}});
+  }
+  m["switches"] = switches;
+  m["seed"] = run.seed;
+  m["completed"] = run.failure.empty();
+  if (!run.failure.empty()) m["failure"] = run.failure;
+  Json first = Json::array();
+  for (std::size_t i = 0; i < report.violations.size() && i < 10; ++i) {
+    const analysis::LimitViolation& v = report.violations[i];
+    first.push_back({{"tick", v.tick},
+                     {"joint", v.joint},
+                     {"quantity", v.quantity},
+                     {"value", v.value},
+                     {"limit", v.limit}});
+  }
+  m["first_limit_violations"] = first;
+  return m;
+}
+
+// The held-force figures shared by lift and reach-interrupted: the grasp interval of the person.
+struct HoldFigures {
+  double peak_tau_dev = 0.0, held_tau_dev = 0.0, tau_reduction = 0.0;
+  double human_force_held = 0.0, drift_after_release = 0.0;
+  Eigen::Vector3d before_grasp = Eigen::Vector3d::Zero(), at_release = Eigen::Vector3d::Zero();
+  Eigen::Vector3d after_release = Eigen::Vector3d::Zero();
+};
+
+HoldFigures hold_figures(const Scenario& scenario, const RunResult& run) {
+  HoldFigures h;
+  const Series s(run);
+  if (!scenario.human || s.empty()) return h;
+  const double tg = scenario.human->grasp_time, tr = scenario.human->release_time;
+  const long kg = s.at(tg), kr = s.at(tr), kh = s.at(tr - 1.0), ka = s.at(tr + 2.0);
+  h.peak_tau_dev = s.max_over(kg, kr, [&](long k) { return s.tau_dev(k); });
+  h.held_tau_dev = s.mean_over(kh, kr, [&](long k) { return s.tau_dev(k); });
+  h.tau_reduction = h.peak_tau_dev > 0.0 ? 1.0 - h.held_tau_dev / h.peak_tau_dev : 0.0;
+  h.human_force_held = s.mean_over(kh, kr, [&](long k) { return s.force(k); });
+  h.before_grasp = s.position(std::max(0L, kg - 1));
+  h.at_release = s.position(kr);
+  h.after_release = s.position(ka);
+  h.drift_after_release =
+      s.max_over(kr, ka + 1, [&](long k) { return (s.position(k) - h.at_release).norm(); });
+  return h;
+}
+
+void lift_metrics(const Scenario& scenario, const RunResult& run, const RunResult* baseline,
+                  Json& m) {
+  const HoldFigures h = hold_figures(scenario, run);
+  m["lift_mm"] = 1e3 * (h.after_release.z() - h.before_grasp.z());
+  m["peak_tau_dev_Nm"] = h.peak_tau_dev;
+  m["held_tau_dev_Nm"] = h.held_tau_dev;
+  m["tau_reduction"] = h.tau_reduction;
+  m["drift_after_release_mm"] = 1e3 * h.drift_after_release;
+  m["human_force_held_N"] = h.human_force_held;
+  if (baseline) {
+    const HoldFigures b = hold_figures(scenario, *baseline);
+    m["baseline"]["lift_mm"] = 1e3 * (b.after_release.z() - b.before_grasp.z());
+    m["baseline"]["peak_tau_dev_Nm"] = b.peak_tau_dev;
+    m["baseline"]["held_tau_dev_Nm"] = b.held_tau_dev;
+    m["baseline"]["human_force_held_N"] = b.human_force_held;
+    m["human_force_ratio"] = h.human_force_held > 0.0 ? b.human_force_held / h.human_force_held
+                                                      : std::numeric_limits<double>::infinity();
+  }
+}
+
+void reach_interrupted_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const HoldFigures h = hold_figures(scenario, run);
+  const Series s(run);
+  const Eigen::Vector3d start = s.position(0);
+  const Eigen::Vector3d final_position = s.position(s.size() - 1);
+  double path = 0.0;
+  for (long k = 1; k < s.size(); ++k) path += (s.position(k) - s.position(k - 1)).norm();
+  const Eigen::Vector3d target =
+      scenario.initial_target ? scenario.initial_target->position : start;
+  const double planned = (target - start).norm() + (h.at_release - target).norm();
+  m["final_position"] = vector_json(final_position);
+  m["release_position"] = vector_json(h.at_release);
+  m["final_to_release_mm"] = 1e3 * (final_position - h.at_release).norm();
+  m["path_length_mm"] = 1e3 * path;
+  m["path_saving_mm"] = 1e3 * (planned - path);
+  m["peak_tau_dev_Nm"] = h.peak_tau_dev;
+  m["held_tau_dev_Nm"] = h.held_tau_dev;
+  m["tau_reduction"] = h.tau_reduction;
+  m["drift_after_release_mm"] = 1e3 * h.drift_after_release;
+  m["human_force_held_N"] = h.human_force_held;
+}
+
+constexpr double kShortPushMaxDuration = 0.15 + 1e-9;
+
+void disturbance_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const Series s(run);
+  double first = std::numeric_limits<double>::infinity(), last_end = 0.0;
+  const sim::ForceImpulse* pull = nullptr;
+  for (const sim::ForceImpulse& f : scenario.disturbances) {
+    if (f.duration <= kShortPushMaxDuration) {
+      first = std::min(first, f.start_time);
+      last_end = std::max(last_end, f.start_time + f.duration);
+    } else if (!pull) {
+      pull = &f;
+    }
+  }
+  if (std::isfinite(first) && !s.empty()) {
+    const double window_end = pull ? pull->start_time : s.size() * s.dt();
+    const long k0 = s.at(first), k1 = pull ? s.at(window_end) : s.size();
+    const Eigen::Vector3d p0 = s.position(k0), d0 = s.reference(k0);
+    bool switched = false;
+    for (const controller::SwitchEvent& e : run.switches) {
+      switched = switched || (e.t >= first && e.t < window_end);
+    }
+    m["switched"] = switched;
+    m["max_deviation_mm"] =
+        1e3 * s.max_over(k0, k1, [&](long k) { return (s.position(k) - p0).norm(); });
+    m["return_error_mm"] = 1e3 * (s.position(s.at(last_end + 1.0)) - p0).norm();
+    m["x_d_shift_mm"] =
+        1e3 * s.max_over(k0, k1, [&](long k) { return (s.reference(k) - d0).norm(); });
+  }
+  if (pull) {
+    const double begin = pull->start_time, end = begin + pull->duration;
+    Json delay = nullptr;
+    for (const controller::SwitchEvent& e : run.switches) {
+      if (e.to == controller::Behaviour::kFree && e.t >= begin && e.t <= end) {
+        delay = e.t - begin;
+        break;
+      }
+    }
+    m["pull_switched"] = !delay.is_null();
+    m["pull_switch_delay_s"] = delay;
+  }
+}
+
+double box_distance(const Eigen::Vector3d& p, const tasks::CartesianLimits& box, bool outside) {
+  const Eigen::Vector3d clamped = p.cwiseMax(box.p_min).cwiseMin(box.p_max);
+  if (outside) return (p - clamped).norm();
+  if ((p - clamped).norm() > 0.0) return (p - clamped).norm();
+  const Eigen::Vector3d to_min = p - box.p_min, to_max = box.p_max - p;
+  return std::min(to_min.minCoeff(), to_max.minCoeff());
+}
+
+void reach_box_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const Series s(run);
+  const tasks::CartesianLimits& box = scenario.controller.cartesian;
+  m["max_box_violation_mm"] = 1e3 * s.max_over(0, s.size(), [&](long k) {
+    return box_distance(s.reference(k), box, true);
+  });
+  const long last = s.size() - 1;
+  m["final_distance_to_box_mm"] = 1e3 * box_distance(s.reference(last), box, false);
+  m["final_tool_distance_to_box_mm"] = 1e3 * box_distance(s.position(last), box, false);
+  if (scenario.initial_target) {
+    m["final_distance_to_target_mm"] =
+        1e3 * (s.position(last) - scenario.initial_target->position).norm();
+  }
+}
+
+// Gaps between facing sides along the long axis: wall–item 1, item 1–item 2, ... (mm). An item
+// not inside the container ends the chain (null from there on).
+Json gaps(const BoxFillingRecord& box, const std::vector<double>& x, double half_length,
+          const std::vector<bool>* inside) {
+  Json out = Json::array();
+  double face = box.far_wall_x;
+  bool chain = true;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    chain = chain && (!inside || (*inside)[i]) && x[i] < box.far_wall_x;
+    if (!chain) {
+      out.push_back(nullptr);
+      continue;
+    }
+    out.push_back(1e3 * (face - (x[i] + half_length)));
+    face = x[i] - half_length;
+  }
+  return out;
+}
+
+void box_filling_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const BoxFillingRecord& box = scenario.box_filling.items.empty() ? BoxFillingRecord{} : run.box;
+  int placed = 0;
+  for (bool inside : box.items_inside_end) placed += inside ? 1 : 0;
+  m["items_placed"] = placed;
+  m["items_lost"] = static_cast<int>(box.items_inside_end.size()) - placed;
+  // Before: only item 1 is in the container at the start.
+  std::vector<bool> start_inside(box.items_x_start.size(), false);
+  if (!start_inside.empty()) start_inside[0] = true;
+  m["gaps_before_mm"] =
+      gaps(box, box.items_x_start, scenario.box_filling.item_half_length, &start_inside);
+  m["gaps_after_mm"] =
+      gaps(box, box.items_x_end, scenario.box_filling.item_half_length, &box.items_inside_end);
+  m["peak_contact_force_N"] = box.peak_contact_force;
+}
+
+}  // namespace
+
+nlohmann::ordered_json scenario_metrics(const Scenario& scenario, const RunResult& run,
+                                        const RunResult* baseline) {
+  Json m = common_metrics(scenario, run);
+  switch (scenario.kind) {
+    case ScenarioKind::kLift:
+      lift_metrics(scenario, run, baseline, m);
+      break;
+    case ScenarioKind::kReachInterrupted:
+      reach_interrupted_metrics(scenario, run, m);
+      break;
+    case ScenarioKind::kDisturbance:
+      disturbance_metrics(scenario, run, m);
+      break;
+    case ScenarioKind::kReachBox:
+      reach_box_metrics(scenario, run, m);
+      break;
+    case ScenarioKind::kBoxFilling:
+      box_filling_metrics(scenario, run, m);
+      break;
+    case ScenarioKind::kGeneric:
+      break;
+  }
+  if (baseline) {
+    Json b = common_metrics(scenario, *baseline);
+    for (auto& [key, value] : b.items()) {
+      if (key != "scenario" && key != "kind") m["baseline"][key] = value;
+    }
+  }
+  return m;
+}
+
+}  // namespace ahqp::scenario

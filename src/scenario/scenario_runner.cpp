@@ -1,0 +1,353 @@
+#include <ahqp/controller/controller.hpp>
+#include <ahqp/robot/robot_model.hpp>
+#include <ahqp/scenario/scenario_runner.hpp>
+#include <ahqp/scenario/scenario_stack.hpp>
+#include <ahqp/sim/force_impulse.hpp>
+#include <ahqp/sim/human_hand.hpp>
+#include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/tasks/target_task.hpp>
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace ahqp::scenario {
+namespace {
+
+// Position and unit quaternion (w, x, y, z). The quaternion's sign is chosen on the hemisphere of
+// the previous row's (`previous`, updated), so that a pose near a half-turn (w ≈ 0, e.g. a tool
+// pointing down) does not flip sign from row to row.
+Eigen::Matrix<double, 7, 1> pose_row(const Eigen::Isometry3d& X, Eigen::Vector4d& previous) {
+  Eigen::Quaterniond quaternion(X.linear());
+  Eigen::Vector4d wxyz(quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z());
+  if (wxyz.dot(previous) < 0.0) quaternion.coeffs() = -quaternion.coeffs();
+  previous << quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z();
+  Eigen::Matrix<double, 7, 1> row;
+  row << X.translation(), quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z();
+  return row;
+}
+
+std::string status_text(const controller::ControllerData& data) {
+  std::string text(to_string(data.status));
+  if (data.saturated) text += "+tau_saturated";
+  if (data.rate_limited) text += "+rate_limited";
+  return text;
+}
+
+// The contact figures of the box-filling scenario, from the plant's contacts of this tick.
+class ContactMonitor {
+ public:
+  ContactMonitor(const sim::MujocoPlant& plant, const std::vector<std::string>& items) {
+    const mjModel* m = plant.mj_model();
+    robot_root_ = m->body_rootid[plant.hand_body()];
+    for (const std::string& item : items) item_bodies_.push_back(plant.body_id(item));
+    container_ = plant.find_body("container");
+  }
+
+  // Largest normal force this tick that an item or the container receives from the robot or
+  // from the item the robot holds (`held`, -1 when none).
+  double peak(const sim::MujocoPlant& plant, int held) const {
+    const mjModel* m = plant.mj_model();
+    double peak = 0.0;
+    for (int i = 0; i < plant.num_contacts(); ++i) {
+      const sim::ContactInfo c = plant.contact(i);
+      const auto pusher = [&](int body) {
+        return m->body_rootid[body] == robot_root_ || (held >= 0 && body == held);
+      };
+      const auto receiver = [&](int body) {
+        if (body == container_) return true;
+        return std::find(item_bodies_.begin(), item_bodies_.end(), body) != item_bodies_.end();
+      };
+      if ((pusher(c.body1) && receiver(c.body2) && c.body2 != held) ||
+          (pusher(c.body2) && receiver(c.body1) && c.body1 != held)) {
+        peak = std::max(peak, c.normal_force);
+      }
+    }
+    return peak;
+  }
+
+  const std::vector<int>& items() const { return item_bodies_; }
+  int container() const { return container_; }
+
+ private:
+  int robot_root_ = -1;
+  int container_ = -1;
+  std::vector<int> item_bodies_;
+};
+
+// The far wall's inner face (x in W) and the container's inner footprint, from its geoms.
+struct ContainerGeometry {
+  double far_wall_x = 0.0;
+  double x_min = 0.0, y_min = 0.0, y_max = 0.0;
+};
+
+ContainerGeometry container_geometry(const sim::MujocoPlant& plant, const std::string& far_wall) {
+  const mjModel* m = plant.mj_model();
+  const mjData* d = plant.mj_data();
+  const int wall = mj_name2id(m, mjOBJ_GEOM, far_wall.c_str());
+  if (wall < 0) throw std::runtime_error("box_filling.far_wall_geom: no geom '" + far_wall + "'");
+  ContainerGeometry g;
+  g.far_wall_x = d->geom_xpos[3 * wall] - m->geom_size[3 * wall];
+  const int floor = mj_name2id(m, mjOBJ_GEOM, "container_floor");
+  if (floor >= 0) {
+    g.x_min = d->geom_xpos[3 * floor] - m->geom_size[3 * floor];
+    g.y_min = d->geom_xpos[3 * floor + 1] - m->geom_size[3 * floor + 1];
+    g.y_max = d->geom_xpos[3 * floor + 1] + m->geom_size[3 * floor + 1];
+  } else {
+    g.x_min = -1e9;
+    g.y_min = -1e9;
+    g.y_max = 1e9;
+  }
+  return g;
+}
+
+robot::Payload payload_of(const sim::MujocoPlant& plant, int object,
+                          const Eigen::Isometry3d& X_WF) {
+  robot::Payload payload;
+  payload.mass = plant.body_mass(object);
+  payload.com = X_WF.inverse() * plant.body_pose(object).translation();
+  return payload;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
+  RunResult result;
+  result.seed = options.seed.value_or(scenario.seed);
+  result.baseline = options.baseline;
+  const robot::RobotModel model = [&] {
+    try {
+      return robot::RobotModel::load(scenario.robot_model, scenario.robot_limits);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(scenario.file.string() + ": robot.model: " + e.what());
+    }
+  }();
+  const int n = model.num_joints();
+  result.limits = model.limits();
+
+  sim::PlantSettings plant_settings = scenario.plant;
+  plant_settings.arm_joints = model.joint_names();
+  plant_settings.noise.seed = result.seed;
+  plant_settings.perturbation.link_mass_seed = result.seed;
+  sim::MujocoPlant plant = [&]() -> sim::MujocoPlant {
+    try {
+      return sim::MujocoPlant(plant_settings);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(scenario.file.string() + ": plant: " + e.what());
+    }
+  }();
+  const double dt = plant.period();
+
+  Eigen::VectorXd q0 = model.home();
+  if (scenario.initial_q) {
+    if (scenario.initial_q->size() != n) {
+      throw std::runtime_error(scenario.file.string() + ": robot.initial_q has " +
+                               std::to_string(scenario.initial_q->size()) + " entries, the model " +
+                               std::to_string(n) + " joints");
+    }
+    q0 = *scenario.initial_q;
+  }
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  plant.reset(q0, zero);
+
+  // Seeded placement of the first item (box filling).
+  const BoxFillingSection& box = scenario.box_filling;
+  std::mt19937_64 random(result.seed);
+  if (scenario.kind == ScenarioKind::kBoxFilling && !box.items.empty() &&
+      box.item1_x_max > box.item1_x_min) {
+    const int item1 = plant.body_id(box.items.front());
+    Eigen::Isometry3d X = plant.body_pose(item1);
+    std::uniform_real_distribution<double> uniform(box.item1_x_min, box.item1_x_max);
+    X.translation().x() = uniform(random);
+    plant.set_free_body_pose(item1, X);
+  }
+
+  // The controller's own model instance and an independent data for g(q) and the flange pose.
+  robot::RobotData probe(model);
+  robot::update(model, probe, q0, zero);
+  const Eigen::Isometry3d X_Wa0 = robot::frame_pose(model, probe, model.tool_frame());
+  const auto target_pose = [&](const TargetEvent& e, const Eigen::Isometry3d& current) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = e.orientation ? e.orientation->toRotationMatrix() : current.linear();
+    X.translation() = e.position;
+    return X;
+  };
+  Eigen::Isometry3d X_Wt =
+      scenario.initial_target ? target_pose(*scenario.initial_target, X_Wa0) : X_Wa0;
+  ControllerSection section = scenario.controller;
+  if (options.baseline) section.supervisor.enabled = false;
+  controller::ControllerSettings settings = make_controller_settings(section, dt);
+  controller::Controller controller(model, make_scenario_stack(section, model, q0, X_Wt), settings);
+  const int target_id = controller.stack().find_task("target");
+  auto& target_task = static_cast<tasks::TargetTask&>(controller.stack().task(target_id));
+
+  std::optional<sim::HumanHand> hand;
+  if (scenario.human) hand.emplace(*scenario.human);
+  const sim::DisturbanceSchedule pushes(scenario.disturbances);
+  const int tool = plant.add_point_load(scenario.tool_point);
+
+  std::vector<int> grasp_ids, grasp_bodies;
+  for (const GraspEvent& g : scenario.grasps) {
+    grasp_ids.push_back(plant.grasp_id(g.object));
+    grasp_bodies.push_back(plant.body_id(g.object));
+  }
+  std::optional<ContactMonitor> contacts;
+  ContainerGeometry container;
+  if (scenario.kind == ScenarioKind::kBoxFilling) {
+    contacts.emplace(plant, box.items);
+    container = container_geometry(plant, box.far_wall_geom);
+    result.box.far_wall_x = container.far_wall_x;
+    for (int body : contacts->items()) {
+      result.box.items_x_start.push_back(plant.body_pose(body).translation().x());
+    }
+  }
+
+  const long ticks = std::max(1L, std::lround(scenario.duration / dt));
+  result.log.num_joints = n;
+  result.log.samples.reserve(static_cast<std::size_t>(ticks));
+  result.tau_dev.reserve(static_cast<std::size_t>(ticks));
+
+  std::size_t next_target = 0, next_grasp = 0;
+  std::vector<bool> snapshot_done(scenario.snapshots.size(), false);
+  int held = -1;
+  int switches_seen = 0;
+  robot::RobotState state;
+  state.resize(n);
+  // Both logged quaternions start on the hemisphere of the initial tool orientation with w ≥ 0.
+  Eigen::Quaterniond q_start(X_Wa0.linear());
+  if (q_start.w() < 0.0) q_start.coeffs() = -q_start.coeffs();
+  Eigen::Vector4d hemisphere_a(q_start.w() + 1e-3, q_start.x(), q_start.y(), q_start.z());
+  Eigen::Vector4d hemisphere_d = hemisphere_a;
+  const auto scene_state = [&](const std::string& name, double t) {
+    SceneState s;
+    s.name = name;
+    s.t = t;
+    const mjModel* m = plant.mj_model();
+    s.qpos = Eigen::Map<const Eigen::VectorXd>(plant.mj_data()->qpos, m->nq);
+    s.target = target_task.target().translation();
+    if (hand && hand->grasping(t)) s.hand = hand->hand_position(t);
+    result.scenes.push_back(std::move(s));
+  };
+
+  const auto start = std::chrono::steady_clock::now();
+  plant.read_state(state);
+  controller.reset(state.q, state.dq);
+  long progress_step = std::max(1L, ticks / 100);
+  for (long k = 0; k < ticks; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    // Scene and script events due at t.
+    while (next_target < scenario.target_events.size() &&
+           scenario.target_events[next_target].t <= t + 0.5 * dt) {
+      target_task.set_target(
+          target_pose(scenario.target_events[next_target], target_task.target()));
+      ++next_target;
+    }
+    while (next_grasp < scenario.grasps.size() && scenario.grasps[next_grasp].t <= t + 0.5 * dt) {
+      const GraspEvent& g = scenario.grasps[next_grasp];
+      const int id = grasp_ids[next_grasp];
+      if (g.attach) {
+        plant.attach(id);
+        held = grasp_bodies[next_grasp];
+      } else {
+        plant.release(id);
+        if (held == grasp_bodies[next_grasp]) held = -1;
+      }
+      if (g.payload) {
+        robot::update(model, probe, plant.true_q(), zero);
+        const Eigen::Isometry3d X_WF = robot::frame_pose(model, probe, model.flange_frame());
+        controller.set_payload(g.attach ? payload_of(plant, grasp_bodies[next_grasp], X_WF)
+                                        : robot::Payload{});
+      }
+      scene_state(std::string(g.attach ? "attach_" : "release_") + g.object, t);
+      ++next_grasp;
+    }
+    for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
+      if (!snapshot_done[i] && scenario.snapshots[i].t >= 0.0 &&
+          scenario.snapshots[i].t <= t + 0.5 * dt) {
+        scene_state(scenario.snapshots[i].name, t);
+        snapshot_done[i] = true;
+      }
+    }
+    if (hand && std::abs(t - hand->settings().grasp_time) < 0.5 * dt) scene_state("grasp", t);
+    if (hand && std::abs(t - hand->settings().release_time) < 0.5 * dt) scene_state("release", t);
+
+    plant.read_state(state);
+    controller.tick(state.q, state.dq);
+    const controller::ControllerData& data = controller.data();
+
+    Eigen::Vector3d f_h = Eigen::Vector3d::Zero();
+    if (hand) f_h = hand->force(t, plant.point_position(tool), plant.point_velocity(tool));
+    plant.set_point_force(tool, f_h + pushes.force(t));
+
+    analysis::RunLogSample sample;
+    sample.t = t;
+    sample.behaviour = std::string(to_string(data.behaviour));
+    sample.q = state.q;
+    sample.dq = state.dq;
+    sample.q_d = data.q_d;
+    sample.dq_d = data.dq_d;
+    sample.tau = data.tau;
+    sample.x_a = pose_row(data.context.X_Wa, hemisphere_a);
+    sample.x_d = pose_row(data.X_Wd, hemisphere_d);
+    sample.xdot_d = data.xdot_d;
+    sample.f_h = f_h;
+    sample.solve_us = data.solve_us;
+    sample.status = status_text(data);
+    result.log.samples.push_back(std::move(sample));
+    result.tau_dev.push_back((data.tau - data.context.g).cwiseAbs().maxCoeff());
+    result.max_solve_us = std::max(result.max_solve_us, data.solve_us);
+
+    const controller::ComplianceSupervisor& supervisor = controller.supervisor();
+    while (switches_seen < supervisor.num_events()) {
+      const int kept = std::min(supervisor.num_events(), supervisor.max_events());
+      const int index = kept - (supervisor.num_events() - switches_seen);
+      if (index >= 0) {
+        // On the log's time base (the controller counts time from its first tick at Δt).
+        controller::SwitchEvent event = supervisor.event(index);
+        event.t = t;
+        result.switches.push_back(event);
+        scene_state("switch_" + std::to_string(switches_seen + 1) + "_" +
+                        std::string(to_string(supervisor.event(index).to)),
+                    t);
+      }
+      ++switches_seen;
+    }
+    if (contacts)
+      result.box.peak_contact_force =
+          std::max(result.box.peak_contact_force, contacts->peak(plant, held));
+
+    if (plant.write_torque(t, data.tau) != robot::RobotInterfaceStatus::kOk) {
+      result.failure = "plant fault at t = " + std::to_string(t) +
+                       " s: " + std::string(to_string(plant.last_status())) + " " +
+                       std::string(plant.last_message());
+      break;
+    }
+    if (options.progress && ((k + 1) % progress_step == 0 || k + 1 == ticks)) {
+      options.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));
+    }
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
+    if (!snapshot_done[i]) scene_state(scenario.snapshots[i].name, plant.time());
+  }
+  scene_state("end", plant.time());
+  if (contacts) {
+    for (int body : contacts->items()) {
+      const Eigen::Vector3d p = plant.body_pose(body).translation();
+      result.box.items_x_end.push_back(p.x());
+      result.box.items_z_end.push_back(p.z());
+      result.box.items_inside_end.push_back(
+          p.x() > container.x_min && p.x() < container.far_wall_x && p.y() > container.y_min &&
+          p.y() < container.y_max && p.z() < 0.08);
+    }
+  }
+  return result;
+}
+
+}  // namespace ahqp::scenario
