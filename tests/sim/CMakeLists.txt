@@ -5,7 +5,7 @@ include(GoogleTest)
 # Files the tests read: the repository's models (scenes include the Panda file).
 set(_sim_test_definitions AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 
-add_executable(test_sim_human test_human_hand.cpp test_force_impulse.cpp)
+add_executable(test_sim_human test_human_hand.cpp test_force_impulse.cpp test_spring_wall.cpp)
 target_link_libraries(test_sim_human PRIVATE ahqp::sim GTest::gtest_main)
 gtest_discover_tests(test_sim_human)
 
@@ -20,10 +20,8 @@ target_link_libraries(test_sim_plant_realtime PRIVATE ahqp::sim mujoco::mujoco G
 target_compile_definitions(test_sim_plant_realtime PRIVATE ${_sim_test_definitions})
 gtest_discover_tests(test_sim_plant_realtime)
 
-# Closed-loop tests against the controller's own robot model (the robot layer's target).
-if(TARGET ahqp::robot AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_plant_control.cpp")
-  add_executable(test_sim_plant_control test_plant_control.cpp)
-  target_link_libraries(test_sim_plant_control PRIVATE ahqp::sim ahqp::robot GTest::gtest_main)
-  target_compile_definitions(test_sim_plant_control PRIVATE ${_sim_test_definitions})
-  gtest_discover_tests(test_sim_plant_control)
-endif()
+# Closed-loop tests against the controller's own robot model (a separate RobotModel/RobotData).
+add_executable(test_sim_plant_control test_plant_control.cpp)
+target_link_libraries(test_sim_plant_control PRIVATE ahqp::sim ahqp::robot GTest::gtest_main)
+target_compile_definitions(test_sim_plant_control PRIVATE ${_sim_test_definitions})
+gtest_discover_tests(test_sim_plant_control)
