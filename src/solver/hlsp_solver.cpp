@@ -349,6 +349,10 @@ bool HlspWorkspace::solve_level(int k) {
   for (;;) {
     if (!factor_valid_) factorize();
     compute_step();
+    // The part p0 only puts the active hard rows back on their bounds (rounding-size in the loop):
+    // take it, and search along the rest, which moves within the active rows' nullspace.
+    x_ += p0_;
+    p_ -= p0_;
     double alpha = 1.0;
     const int blocking = line_search(alpha);
     if (blocking >= 0) {
