@@ -9,4 +9,6 @@ ahqp_add_library(scenario
   SOURCES scenario_file.cpp scenario_stack.cpp scenario_runner.cpp scenario_metrics.cpp
           scenario_outputs.cpp
   PUBLIC_DEPS ahqp::controller ahqp::sim ahqp::analysis ahqp::render
-  PRIVATE_DEPS mujoco::mujoco yaml-cpp nlohmann_json::nlohmann_json)
+  # ahqp_io (the controller configuration reader) is defined after this folder; CMake resolves
+  # the name when it generates the build.
+  PRIVATE_DEPS ahqp_io mujoco::mujoco yaml-cpp nlohmann_json::nlohmann_json)

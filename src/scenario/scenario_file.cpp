@@ -471,7 +471,13 @@ Scenario load_scenario(const std::filesystem::path& file) {
   read_robot(r, root["robot"], s);
   if (!root["plant"]) r.fail(root, "the scenario needs a 'plant' section");
   read_plant(r, root["plant"], s);
+  if (root["controller"] && root["controller_config"]) {
+    r.fail(root["controller_config"], "give either 'controller' or 'controller_config', not both");
+  }
   if (root["controller"]) read_controller(r, root["controller"], s);
+  if (root["controller_config"]) {
+    s.controller_config = r.path(root["controller_config"], "controller_config");
+  }
   if (root["target"]) s.initial_target = read_target(r, root["target"], "target", false);
   if (const YAML::Node events = root["target_events"]) {
     if (!events.IsSequence()) r.fail(events, "'target_events' must be a list of {t, position}");

@@ -179,11 +179,22 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   };
   Eigen::Isometry3d X_Wt =
       scenario.initial_target ? target_pose(*scenario.initial_target, X_Wa0) : X_Wa0;
-  ControllerSection section = scenario.controller;
-  if (options.baseline) section.supervisor.enabled = false;
-  controller::ControllerSettings settings = make_controller_settings(section, dt);
-  controller::Controller controller(model, make_scenario_stack(section, model, q0, X_Wt), settings);
-  const int target_id = controller.stack().find_task("target");
+  ScenarioController made = [&] {
+    try {
+      return make_scenario_controller(scenario, model, q0, X_Wt, dt);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(scenario.file.string() + ": controller: " + e.what());
+    }
+  }();
+  if (options.baseline) made.settings.supervisor.enabled = false;
+  controller::Controller controller(model, std::move(*made.stack), made.settings);
+  const int target_id = [&] {
+    for (int id = 0; id < controller.stack().num_tasks(); ++id) {
+      if (dynamic_cast<tasks::TargetTask*>(&controller.stack().task(id))) return id;
+    }
+    throw std::runtime_error(scenario.file.string() +
+                             ": the controller's stack has no target task");
+  }();
   auto& target_task = static_cast<tasks::TargetTask&>(controller.stack().task(target_id));
 
   std::optional<sim::HumanHand> hand;

@@ -1,63 +1,52 @@
+#include <ahqp/controller/default_stack.hpp>
+#include <ahqp/io/controller_config.hpp>
 #include <ahqp/scenario/scenario_stack.hpp>
-#include <ahqp/tasks/cartesian_limits_constraint.hpp>
-#include <ahqp/tasks/clik_task.hpp>
-#include <ahqp/tasks/joint_limits_constraint.hpp>
 #include <ahqp/tasks/posture_task.hpp>
-#include <ahqp/tasks/regularisation_task.hpp>
 #include <ahqp/tasks/target_task.hpp>
-#include <ahqp/tasks/torque_limits_constraint.hpp>
-#include <ahqp/tasks/yield_task.hpp>
 
-#include <memory>
+#include <stdexcept>
 
 namespace ahqp::scenario {
 
-controller::Stack make_scenario_stack(const ControllerSection& section,
-                                      const robot::RobotModel& model, const Eigen::VectorXd& q_ref,
-                                      const Eigen::Isometry3d& X_Wt) {
-  tasks::VariableLayout layout;
-  layout.layout = tasks::Layout::kAugmented;
-  layout.n = model.num_joints();
-  layout.m = section.m;
-  controller::Stack stack(layout, section.fade_time);
-  const int hard = stack.add_level("hard");
-  const int clik = stack.add_level("clik");
-  const int target = stack.add_level("target");
-  const int posture = stack.add_level("posture");
-  const int regularisation = stack.add_level("regularisation");
-
-  tasks::JointLimitsSettings joint_limits;
-  joint_limits.scale = section.joint_limits_scale;
-  stack.add_task(std::make_shared<tasks::JointLimitsConstraint>(joint_limits), hard);
-  stack.add_task(std::make_shared<tasks::CartesianLimitsConstraint>(section.cartesian), hard);
-  if (section.torque_limits_scale > 0.0) {
-    stack.add_task(std::make_shared<tasks::TorqueLimitsConstraint>(section.torque_limits_scale),
-                   hard);
+ScenarioController make_scenario_controller(const Scenario& scenario,
+                                            const robot::RobotModel& model,
+                                            const Eigen::VectorXd& q_ref,
+                                            const Eigen::Isometry3d& X_Wt, double dt) {
+  ScenarioController made;
+  if (!scenario.controller_config.empty()) {
+    io::ControllerConfig config = io::load_controller_config(scenario.controller_config, model);
+    made.stack = std::move(config.stack);
+    made.settings = std::move(config.settings);
+  } else {
+    const ControllerSection& section = scenario.controller;
+    controller::DefaultStackOptions options;
+    options.m = section.m;
+    options.fade_time = section.fade_time;
+    options.K_p = tasks::Vector6d::Constant(section.clik_gain);
+    options.target = section.target;
+    options.posture_gain = section.posture_gain;
+    options.yield_gain = section.yield_gain;
+    options.rho = section.regularisation;
+    options.joint_limits.scale = section.joint_limits_scale;
+    options.cartesian_limits = section.cartesian;
+    options.torque_limits = section.torque_limits_scale > 0.0;
+    options.torque_scale = section.torque_limits_scale > 0.0 ? section.torque_limits_scale : 1.0;
+    made.stack =
+        std::make_unique<controller::Stack>(controller::make_default_stack(model, options));
+    made.settings.K_qp = section.K_qp;
+    made.settings.K_qd = section.K_qd;
+    made.settings.supervisor = section.supervisor;
   }
-  stack.add_task(std::make_shared<tasks::ClikTask>(tasks::Vector6d::Constant(section.clik_gain)),
-                 clik);
-  auto target_task = std::make_shared<tasks::TargetTask>(X_Wt, section.target);
-  target_task->reset_target(X_Wt);
-  stack.add_task(target_task, target);
-  if (section.yield_gain > 0.0) {
-    stack.add_task(std::make_shared<tasks::YieldTask>(section.yield_gain), target, false);
+  made.settings.dt = dt;
+  controller::Stack& stack = *made.stack;
+  for (int id = 0; id < stack.num_tasks(); ++id) {
+    if (auto* target = dynamic_cast<tasks::TargetTask*>(&stack.task(id))) {
+      target->reset_target(X_Wt);
+    } else if (auto* posture = dynamic_cast<tasks::PostureTask*>(&stack.task(id))) {
+      if (posture->reference().size() == q_ref.size()) posture->set_reference(q_ref);
+    }
   }
-  if (section.posture_gain > 0.0) {
-    stack.add_task(std::make_shared<tasks::PostureTask>(q_ref, section.posture_gain), posture);
-  }
-  stack.add_task(std::make_shared<tasks::RegularisationTask>(section.regularisation),
-                 regularisation);
-  return stack;
-}
-
-controller::ControllerSettings make_controller_settings(const ControllerSection& section,
-                                                        double dt) {
-  controller::ControllerSettings settings;
-  settings.dt = dt;
-  settings.K_qp = section.K_qp;
-  settings.K_qd = section.K_qd;
-  settings.supervisor = section.supervisor;
-  return settings;
+  return made;
 }
 
 }  // namespace ahqp::scenario

@@ -34,7 +34,8 @@ enum class ScenarioKind {
 
 std::string_view to_string(ScenarioKind kind);
 
-/// The controller's stack (DESIGN.md's default stack) and gains.
+/// The controller's stack (DESIGN.md's default stack, controller::make_default_stack) and gains.
+/// Defaults are the default stack's, except the Cartesian box, which is the scenario's.
 struct ControllerSection {
   int m = 6;                   ///< Cartesian task dimension (6 pose, 3 position)
   Eigen::VectorXd K_qp, K_qd;  ///< empty: libfranka's joint impedance gains
@@ -95,6 +96,8 @@ struct Scenario {
 
   sim::PlantSettings plant;  ///< the scene, noise and perturbation (noise seed = the run's)
   ControllerSection controller;
+  /// A controller configuration file (docs/configuration.md) used instead of `controller`.
+  std::filesystem::path controller_config;
 
   /// The target at t = 0 (empty: the initial tool pose) and its later changes.
   std::optional<TargetEvent> initial_target;

@@ -1,4 +1,5 @@
-// The controller a scenario runs: DESIGN.md's default stack with the scenario's gains.
+// The controller a scenario runs: the controller's default stack (controller::make_default_stack)
+// with the scenario's gains, or a controller configuration file (io::load_controller_config).
 #pragma once
 
 #include <ahqp/controller/controller.hpp>
@@ -8,18 +9,23 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <memory>
+
 namespace ahqp::scenario {
 
-/// Levels, highest first: "hard" (joint limits with braking distance, the Cartesian box, ẋ_d and
-/// ẍ_d limits, torque limits (19)), "clik" (10), "target" (12) with the yield task (inactive until
-/// the free behaviour), "posture" (13) towards `q_ref`, "regularisation" (11). Tasks are named
-/// after their level except "joint_limits", "cartesian_limits", "torque_limits" and "yield".
-controller::Stack make_scenario_stack(const ControllerSection& section,
-                                      const robot::RobotModel& model, const Eigen::VectorXd& q_ref,
-                                      const Eigen::Isometry3d& X_Wt);
+/// The stack and settings of a scenario's controller, before the Controller is built.
+struct ScenarioController {
+  std::unique_ptr<controller::Stack> stack;
+  controller::ControllerSettings settings;
+};
 
-/// The controller settings of the section (gains, supervisor; Δt = `dt`).
-controller::ControllerSettings make_controller_settings(const ControllerSection& section,
-                                                        double dt);
+/// From `scenario.controller_config` when given, else DESIGN.md's default stack with the
+/// `controller:` section's values. Either way the posture reference is `q_ref` (the start
+/// configuration) and every target task starts at `X_Wt`. Δt = `dt`. Throws std::runtime_error
+/// naming the file for a configuration that cannot be used. Setup (allocates).
+ScenarioController make_scenario_controller(const Scenario& scenario,
+                                            const robot::RobotModel& model,
+                                            const Eigen::VectorXd& q_ref,
+                                            const Eigen::Isometry3d& X_Wt, double dt);
 
 }  // namespace ahqp::scenario
