@@ -4,7 +4,7 @@
 name: reach-interrupted
 kind: reach-interrupted
 description: A reach to (0.7, 0, 0.4) stopped by the person and guided to (0.42, 0.08, 0.24).
-duration: 10.0
+duration: 11.5
 seed: 1
 
 robot:
@@ -28,7 +28,7 @@ target:
 # reach, then guides it down and to the side, holds, and lets go.
 human:
   grasp_time: 0.8
-  release_time: 7.0
+  release_time: 8.5
   stiffness: 1500.0
   damping: 80.0
   force_limit: 40.0

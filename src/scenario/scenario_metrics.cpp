@@ -25,7 +25,8 @@ class Series {
     const long k = static_cast<long>(std::ceil((t - samples_.front().t) / dt() - 1e-6));
     return std::clamp(k, 0L, size() - 1);
   }
-  Eigen::Vector3d position(long k) const { return samples_[k].x_a.head<3>(); }
+  /// The true tool position (plant), see RunResult::tool_position.
+  Eigen::Vector3d position(long k) const { return run_.tool_position[static_cast<std::size_t>(k)]; }
   Eigen::Vector3d reference(long k) const { return samples_[k].x_d.head<3>(); }
   double force(long k) const { return samples_[k].f_h.norm(); }
   double tau_dev(long k) const { return run_.tau_dev[static_cast<std::size_t>(k)]; }

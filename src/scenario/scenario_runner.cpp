@@ -236,6 +236,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   result.log.num_joints = n;
   result.log.samples.reserve(static_cast<std::size_t>(ticks));
   result.tau_dev.reserve(static_cast<std::size_t>(ticks));
+  result.tool_position.reserve(static_cast<std::size_t>(ticks));
 
   std::size_t next_target = 0, next_grasp = 0;
   std::vector<bool> snapshot_done(scenario.snapshots.size(), false);
@@ -314,8 +315,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     controller.tick(state.q, state.dq);
     const controller::ControllerData& data = controller.data();
 
+    const Eigen::Vector3d p_tool = plant.point_position(tool);
     Eigen::Vector3d f_h = Eigen::Vector3d::Zero();
-    if (hand) f_h = hand->force(t, plant.point_position(tool), plant.point_velocity(tool));
+    if (hand) f_h = hand->force(t, p_tool, plant.point_velocity(tool));
     plant.set_point_force(tool, f_h + pushes.force(t));
 
     analysis::RunLogSample sample;
@@ -334,6 +336,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.status = status_text(data);
     result.log.samples.push_back(std::move(sample));
     result.tau_dev.push_back((data.tau - data.context.g).cwiseAbs().maxCoeff());
+    result.tool_position.push_back(p_tool);
     result.max_solve_us = std::max(result.max_solve_us, data.solve_us);
 
     const controller::ComplianceSupervisor& supervisor = controller.supervisor();

@@ -110,14 +110,21 @@ TEST(ScenarioRun, SameSeedGivesIdenticalLogs) {
 TEST(ScenarioRun, PushMovesTheToolAndMetricsAgreeWithTheLog) {
   const scenario::RunResult& run = short_run();
   const nlohmann::ordered_json m = scenario::scenario_metrics(short_scenario(), run);
-  // Recompute the largest deviation from the pose at the push's start from the log itself.
+  // Recompute the largest deviation from the position at the push's start from the plant's
+  // (noise-free) tool positions.
   const auto& s = run.log.samples;
-  const Eigen::Vector3d p0 = s[500].x_a.head<3>();
+  ASSERT_EQ(run.tool_position.size(), s.size());
+  const Eigen::Vector3d p0 = run.tool_position[500];
   double deviation = 0.0;
   for (std::size_t k = 500; k < s.size(); ++k) {
-    deviation = std::max(deviation, (s[k].x_a.head<3>() - p0).norm());
+    deviation = std::max(deviation, (run.tool_position[k] - p0).norm());
   }
   EXPECT_NEAR(m["max_deviation_mm"].get<double>(), 1e3 * deviation, 1e-9);
+  // The plant's tool point and the controller's x_a (its own model at the noisy measured q, noise
+  // 1e-5 rad) agree to well under a millimetre: the two models describe the same arm.
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    ASSERT_LT((run.tool_position[k] - s[k].x_a.head<3>()).norm(), 5e-4) << k;
+  }
   // A 20 N push of 0.1 s moves a stiff arm by a visible but small amount.
   EXPECT_GT(deviation, 1e-4);
   EXPECT_LT(deviation, 0.05);

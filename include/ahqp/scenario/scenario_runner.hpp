@@ -53,6 +53,9 @@ struct RunResult {
   std::vector<controller::SwitchEvent> switches;
   /// Per tick: ‖τ − g(q)‖∞ with g of the controller's model at the measured q (N·m).
   std::vector<double> tau_dev;
+  /// Per tick: the true (noise-free) position of the tool point in W, from the plant (m). The
+  /// motion figures use it, so that measurement noise does not add to a path length.
+  std::vector<Eigen::Vector3d> tool_position;
   std::vector<SceneState> scenes;  ///< requested snapshots, then grasp/release, switches, end
   BoxFillingRecord box;
   double wall_time_s = 0.0;
