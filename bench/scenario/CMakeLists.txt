@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+if(NOT TARGET ahqp::scenario)
+  return()
+endif()
+add_executable(bench_scenario bench_scenario.cpp)
+target_link_libraries(bench_scenario PRIVATE ahqp::scenario benchmark::benchmark)
+target_compile_definitions(bench_scenario PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
