@@ -14,6 +14,10 @@ plant:
   scene: ../models/scenes/panda_table.xml
 
 controller:
+  # Dwell 0.3 s instead of the controller's default 0.2 s: a 30 N, 0.15 s half-sine push along +x
+  # at the ready pose keeps e_q above the threshold for 197 ticks (219 with link masses off by
+  # up to 10 %), too close to 0.2 s; the 20 N pull still switches within 0.38 s (docs/scenarios.md).
+  supervisor: {dwell_on: 0.3}
   box: {min: [0.2, -0.5, 0.05], max: [0.8, 0.5, 0.9]}
   # As in lift.yaml: a reach slow enough not to switch by its own tracking error, and half the
   # joint limits as margin.
@@ -24,21 +28,21 @@ target:
   position: [0.70, 0.0, 0.40]
 
 # The hand's path in W: it takes the tool where it is at the grasp (the first waypoint is the
-# tool's position at 0.8 s in this scenario without the person), holds it there, stopping the
+# tool's position at 0.6 s in this scenario without the person), holds it there, stopping the
 # reach, then guides it down and to the side, holds, and lets go.
 human:
-  grasp_time: 0.8
+  grasp_time: 0.6
   release_time: 8.5
   stiffness: 1500.0
   damping: 80.0
   force_limit: 40.0
   relative: false
   waypoints:
-    - {t: 0.8, p: [0.3813, 0.0, 0.4693]}
-    - {t: 1.8, p: [0.3813, 0.0, 0.4693]}
+    - {t: 0.6, p: [0.3618, 0.0, 0.4735]}
+    - {t: 1.6, p: [0.3618, 0.0, 0.4735]}
     - {t: 4.0, p: [0.42, 0.08, 0.24]}
 
 outputs:
   snapshots:
-    - {name: grasped, t: 0.9}
+    - {name: grasped, t: 0.7}
     - {name: guided, t: 4.0}
