@@ -13,10 +13,6 @@ plant:
   scene: ../models/scenes/panda_table.xml
 
 controller:
-  # Dwell 0.3 s instead of the controller's default 0.2 s: a 30 N, 0.15 s half-sine push along +x
-  # at the ready pose keeps e_q above the threshold for 197 ticks (219 with link masses off by
-  # up to 10 %), too close to 0.2 s; the 20 N pull still switches within 0.38 s (docs/scenarios.md).
-  supervisor: {dwell_on: 0.3}
   box: {min: [0.2, -0.3, 0.15], max: [0.55, 0.3, 0.8]}
   # As in lift.yaml: a moderate reach speed and half the joint limits as margin.
   target: {max_linear_speed: 0.25}
