@@ -30,7 +30,12 @@ class Context {
  public:
   explicit Context(std::string file) : file_(std::move(file)) {}
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw HlspFileError(file_ + ": " + (where.empty() ? "" : where + ": ") + what);
+    std::string message = file_ + ": " + (where.empty() ? "" : where + ": ") + what;
+    // One line: a control character quoted from the file (a "\n" in a string) shows as '?'.
+    for (char& c : message) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    }
+    throw HlspFileError(message);
   }
 
  private:

@@ -107,13 +107,24 @@ LimitsFile read_checked(const std::filesystem::path& file) {
   return result;
 }
 
+// Error messages stay on one line: a control character quoted from the file (or from yaml-cpp's
+// own message, e.g. "unknown escape character: <newline>") is shown as '?'.
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return text;
+}
+
 }  // namespace
 
 LimitsFile read_limits_file(const std::filesystem::path& file) {
   try {
     return read_checked(file);
   } catch (const YAML::Exception& e) {  // e.g. a joint name that is not a string
-    throw ModelError(file.string() + ": " + e.what());
+    throw ModelError(one_line(file.string() + ": " + e.what()));
+  } catch (const ModelError& e) {
+    throw ModelError(one_line(e.what()));
   }
 }
 

@@ -1,0 +1,101 @@
+// `ahqp soak --ticks N --seed S [--episode-ticks E] [--model FILE] [--scene FILE] [--details]`:
+// randomised episodes of the controller against the plant with injected faults (DESIGN.md's
+// contract). Prints one JSON object: ticks, faults_injected, faults_unhandled, limit_violations,
+// nan_torques, safe_state_entries, worst_tick_us, then the other figures of faults::SoakReport.
+#include "command_registry.hpp"
+
+#include <ahqp/faults/soak_runner.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+namespace {
+
+struct SoakOptions {
+  long ticks = 10000;
+  unsigned long long seed = 1;
+  int episode_ticks = 2500;
+  std::string model;
+  std::string scene;
+  bool details = false;
+};
+
+nlohmann::ordered_json to_json(const ahqp::faults::SoakReport& r, bool details) {
+  using ahqp::faults::EpisodeFault;
+  nlohmann::ordered_json out;
+  out["ticks"] = r.ticks;
+  out["faults_injected"] = r.faults_injected;
+  out["faults_unhandled"] = r.faults_unhandled;
+  out["limit_violations"] = r.limit_violations;
+  out["nan_torques"] = r.nan_torques;
+  out["safe_state_entries"] = r.safe_state_entries;
+  out["worst_tick_us"] = r.worst_tick_us;
+  out["median_tick_us"] = r.median_tick_us;
+  out["episodes"] = r.episodes;
+  out["max_limit_excess"] = r.max_excess;
+  out["unexpected_safe_states"] = r.unexpected_safe_states;
+  out["tau_saturated_ticks"] = r.tau_saturated_ticks;
+  out["rate_limited_ticks"] = r.rate_limited_ticks;
+  out["solver_iteration_limits"] = r.solver_iteration_limits;
+  out["plant_faults"] = r.plant_faults;
+  nlohmann::ordered_json by_kind = nlohmann::ordered_json::object();
+  for (int k = 1; k < ahqp::faults::kNumEpisodeFaults; ++k) {
+    const auto kind = static_cast<EpisodeFault>(k);
+    by_kind[std::string(to_string(kind))] = {{"injected", r.injected_by_kind[k]},
+                                             {"unhandled", r.unhandled_by_kind[k]}};
+  }
+  out["faults"] = by_kind;
+  char digest[17];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(r.digest));
+  out["digest"] = digest;
+  if (details) {
+    nlohmann::ordered_json unhandled = nlohmann::ordered_json::array();
+    for (const auto& u : r.unhandled) {
+      unhandled.push_back(
+          {{"episode", u.episode}, {"fault", to_string(u.fault)}, {"what", u.what}});
+    }
+    out["unhandled"] = unhandled;
+    out["violation_examples"] = r.violation_examples;
+  }
+  return out;
+}
+
+const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) {
+  auto options = std::make_shared<SoakOptions>();
+  CLI::App* soak = root.add_subcommand(
+      "soak", "Randomised episodes with injected faults against the simulated Panda");
+  soak->add_option("--ticks", options->ticks, "Control ticks to run (1 kHz)")
+      ->check(CLI::PositiveNumber);
+  soak->add_option("--seed", options->seed, "Seed of every random draw");
+  soak->add_option("--episode-ticks", options->episode_ticks, "Ticks per episode (>= 1500)")
+      ->check(CLI::Range(1500, 100000000));
+  soak->add_option("--model", options->model, "Robot model (default: models/panda/panda.xml)");
+  soak->add_option("--scene", options->scene,
+                   "Plant scene (default: models/scenes/panda_table.xml)");
+  soak->add_flag("--details", options->details, "Also list unhandled faults and violations");
+  soak->callback([options, &exit_code] {
+    try {
+      ahqp::faults::SoakSettings settings;
+      settings.ticks = options->ticks;
+      settings.seed = options->seed;
+      settings.episode_ticks = options->episode_ticks;
+      settings.model_file = options->model.empty()
+                                ? ahqp::cli::source_dir() + "/models/panda/panda.xml"
+                                : options->model;
+      settings.scene_file = options->scene.empty()
+                                ? ahqp::cli::source_dir() + "/models/scenes/panda_table.xml"
+                                : options->scene;
+      const ahqp::faults::SoakReport report = ahqp::faults::run_soak(settings);
+      std::printf("%s\n", to_json(report, options->details).dump(2).c_str());
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ahqp soak: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+});
+
+}  // namespace

@@ -1,0 +1,5 @@
+dq_max: [1, 2]
+ddq_max: [1, 2]
+dddq_max: [1, 2]
+tau_max: [1, 2]
+dtau_max: [1, 2]

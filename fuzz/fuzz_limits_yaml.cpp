@@ -1,0 +1,30 @@
+// libFuzzer target: the robot's limits file reader (robot::read_limits_file, YAML). Every input
+// either reads or throws robot::ModelError whose message is one line starting with the file's
+// path; anything else is a finding.
+#include "fuzz_input_file.hpp"
+
+#include <ahqp/robot/limits_file.hpp>
+#include <ahqp/robot/robot_model.hpp>
+
+#include <cmath>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::filesystem::path& path = ahqp::fuzz::input_path("limits.yaml");
+  ahqp::fuzz::write_input(path, data, size);
+  try {
+    const ahqp::robot::LimitsFile file = ahqp::robot::read_limits_file(path);
+    // What reads is what the documentation promises: equal lengths, finite, non-negative.
+    const ahqp::robot::JointLimits& l = file.limits;
+    const Eigen::Index n = l.dq_max.size();
+    if (n == 0 || l.ddq_max.size() != n || l.dddq_max.size() != n || l.tau_max.size() != n ||
+        l.dtau_max.size() != n) {
+      std::abort();
+    }
+    for (const Eigen::VectorXd* v : {&l.dq_max, &l.ddq_max, &l.dddq_max, &l.tau_max, &l.dtau_max}) {
+      if (!v->allFinite() || (v->array() < 0.0).any()) std::abort();
+    }
+  } catch (const ahqp::robot::ModelError& e) {
+    ahqp::fuzz::check_error_message(e.what(), path.string());
+  }
+  return 0;
+}

@@ -1,0 +1,74 @@
+// The soak runner: randomised episodes (targets, pushes, grasps, one fault each) of the controller
+// against the MuJoCo plant, every episode replayed through the limit checker (analysis), each
+// fault's end state compared with documented_outcome(). Behind `ahqp soak`.
+#pragma once
+
+#include <ahqp/controller/controller.hpp>
+#include <ahqp/faults/episode_fault.hpp>
+#include <ahqp/faults/soak_stack.hpp>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ahqp::faults {
+
+struct SoakSettings {
+  long ticks = 10000;  ///< total control ticks (the last episode may be shorter)
+  std::uint64_t seed = 1;
+  int episode_ticks = 2500;  ///< one episode: reset, target, pushes, grasp, fault (≥ 1500)
+  /// Probability that an episode carries a fault (the kind is then uniform over the kinds).
+  double fault_probability = 0.9;
+  /// Fault kinds drawn from; empty: every kind of EpisodeFault except kNone.
+  std::vector<EpisodeFault> kinds;
+  std::filesystem::path model_file;  ///< the controller's robot model (e.g. models/panda/panda.xml)
+  std::filesystem::path scene_file;  ///< the plant's scene (e.g. models/scenes/panda_table.xml)
+  SoakStackSettings stack;
+  controller::ControllerSettings controller;
+  /// Every other episode runs on a perturbed plant: link masses drawn in ±mass_fraction, the Gaz
+  /// friction model, measurement noise of noise_q rad / noise_dq rad/s.
+  double mass_fraction = 0.2;
+  double noise_q = 1e-5, noise_dq = 1e-4;
+
+  /// The first problem found, naming the field; empty when valid.
+  std::string validate() const;
+};
+
+/// A fault that did not end in its documented state.
+struct UnhandledFault {
+  long episode = 0;
+  EpisodeFault fault = EpisodeFault::kNone;
+  std::string what;  ///< what differed, e.g. "safe state: expected false, got true (…)"
+};
+
+struct SoakReport {
+  long ticks = 0;
+  long episodes = 0;
+  long faults_injected = 0;
+  long faults_unhandled = 0;
+  long limit_violations = 0;  ///< the limit checker's violations summed over the episodes
+  double max_excess = 0.0;    ///< its largest relative excess
+  long nan_torques = 0;       ///< ticks whose commanded τ had a NaN or Inf entry
+  long safe_state_entries = 0;
+  long unexpected_safe_states = 0;  ///< episodes latched without a fault that documents it
+  long tau_saturated_ticks = 0;
+  long rate_limited_ticks = 0;
+  long solver_iteration_limits = 0;  ///< ticks whose solver hit its iteration cap
+  long plant_faults = 0;             ///< episodes cut short by a MuJoCo warning in the plant
+  double worst_tick_us = 0.0;        ///< the longest controller tick (wall clock)
+  double median_tick_us = 0.0;
+  std::array<long, kNumEpisodeFaults> injected_by_kind{};
+  std::array<long, kNumEpisodeFaults> unhandled_by_kind{};
+  std::vector<UnhandledFault> unhandled;        ///< the first 100
+  std::vector<std::string> violation_examples;  ///< the first 20 violations, one line each
+  /// FNV-1a hash of every commanded τ and measured q, bit for bit: equal runs give equal digests.
+  std::uint64_t digest = 0xcbf29ce484222325ULL;
+};
+
+/// Runs the soak. Throws std::invalid_argument for bad settings and the loaders' errors for bad
+/// files; never throws from within an episode.
+SoakReport run_soak(const SoakSettings& settings);
+
+}  // namespace ahqp::faults

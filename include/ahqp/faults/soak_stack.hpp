@@ -1,0 +1,43 @@
+// The controller the soak runs and the fault tests use: DESIGN.md's default stack plus a level of
+// user constraints (two half-spaces on x_d, inactive until a test makes them contradict).
+#pragma once
+
+#include <ahqp/controller/controller.hpp>
+#include <ahqp/robot/robot_model.hpp>
+#include <ahqp/tasks/cartesian_limits_constraint.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace ahqp::faults {
+
+struct SoakStackSettings {
+  /// The Cartesian box on x_d (m, W), and the ẋ_d, ẍ_d limits of level "hard".
+  tasks::CartesianLimits cartesian = default_box();
+  /// false leaves every limit out of level "hard" (a deliberately broken controller for tests).
+  bool hard_limits = true;
+  double clik_gain = 10.0;       ///< K_p of (10), 1/s
+  double posture_gain = 2.0;     ///< (13), 1/s
+  double regularisation = 1e-3;  ///< ρ of (11)
+  double yield_gain = 5.0;       ///< the free behaviour's yield task
+  double fade_time = 0.5;        ///< s
+
+  /// x ∈ [0.15, 0.75], y ∈ [−0.5, 0.5], z ∈ [0.05, 0.85] m: the table-top workspace in front of
+  /// the Panda's base.
+  static tasks::CartesianLimits default_box();
+};
+
+/// Task names in the stack built below (Stack::find_task()).
+inline constexpr const char* kTargetTaskName = "target";
+inline constexpr const char* kYieldTaskName = "yield";
+inline constexpr const char* kUserPlanesName = "user_planes";
+
+/// Levels, highest first: "hard" (joint limits with braking distance, the box with ẋ_d and ẍ_d
+/// limits, torque limits (19)), "user" (kUserPlanesName: two half-spaces x ≥ a and x ≤ b,
+/// inactive), "clik" (10), "target" (12) with the yield task (inactive), "posture" (13) towards
+/// `q_ref`, "regularisation" (11). The target starts at X_Wt.
+controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::VectorXd& q_ref,
+                                  const Eigen::Isometry3d& X_Wt,
+                                  const SoakStackSettings& settings = {});
+
+}  // namespace ahqp::faults

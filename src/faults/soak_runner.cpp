@@ -1,0 +1,385 @@
+#include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/analysis/run_log.hpp>
+#include <ahqp/faults/faulty_robot.hpp>
+#include <ahqp/faults/soak_runner.hpp>
+#include <ahqp/sim/force_impulse.hpp>
+#include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/tasks/cartesian_half_space_constraint.hpp>
+#include <ahqp/tasks/target_task.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+
+namespace ahqp::faults {
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kBoxTolerance = 1e-4;  // m: "x_d in the box"
+
+bool is_sensor_fault(EpisodeFault fault) {
+  return fault == EpisodeFault::kNaN || fault == EpisodeFault::kInf ||
+         fault == EpisodeFault::kStale || fault == EpisodeFault::kNoise ||
+         fault == EpisodeFault::kDroppedCommand;
+}
+
+FaultKind sensor_kind(EpisodeFault fault) {
+  switch (fault) {
+    case EpisodeFault::kNaN:
+      return FaultKind::kNaN;
+    case EpisodeFault::kInf:
+      return FaultKind::kInf;
+    case EpisodeFault::kStale:
+      return FaultKind::kStale;
+    case EpisodeFault::kNoise:
+      return FaultKind::kNoise;
+    default:
+      return FaultKind::kDroppedCommand;
+  }
+}
+
+void hash_bytes(std::uint64_t& digest, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    digest ^= bytes[i];
+    digest *= 0x100000001b3ULL;
+  }
+}
+
+void hash_vector(std::uint64_t& digest, const Eigen::VectorXd& v) {
+  hash_bytes(digest, v.data(), static_cast<std::size_t>(v.size()) * sizeof(double));
+}
+
+Eigen::Matrix<double, 7, 1> pose7(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond quat(X.rotation());
+  Eigen::Matrix<double, 7, 1> p;
+  p << X.translation(), quat.w(), quat.x(), quat.y(), quat.z();
+  return p;
+}
+
+Eigen::Vector3d random_unit(SeededRandom& random) {
+  Eigen::Vector3d v;
+  do {
+    v = Eigen::Vector3d(random.normal(), random.normal(), random.normal());
+  } while (v.norm() < 1e-6);
+  return v.normalized();
+}
+
+bool in_box(const Eigen::Vector3d& p, const tasks::CartesianLimits& box) {
+  return (p.array() >= box.p_min.array() - kBoxTolerance).all() &&
+         (p.array() <= box.p_max.array() + kBoxTolerance).all();
+}
+
+/// One plant variant with its fault decorator and its force points.
+struct PlantRig {
+  std::unique_ptr<sim::MujocoPlant> plant;
+  std::unique_ptr<FaultyRobot> robot;
+  int tcp = -1, flange = -1;
+};
+
+PlantRig make_rig(const sim::PlantSettings& settings, int n) {
+  PlantRig rig;
+  rig.plant = std::make_unique<sim::MujocoPlant>(settings);
+  if (rig.plant->num_joints() != n) {
+    throw std::invalid_argument("soak: the scene " + settings.scene_file.string() + " drives " +
+                                std::to_string(rig.plant->num_joints()) +
+                                " joints, the model has " + std::to_string(n));
+  }
+  rig.tcp = rig.plant->add_point_load("tcp");
+  rig.flange = rig.plant->add_point_load("flange");
+  rig.robot = std::make_unique<FaultyRobot>(*rig.plant, FaultSchedule(8, n));
+  return rig;
+}
+
+/// What an episode draws from the seed.
+struct EpisodePlan {
+  EpisodeFault fault = EpisodeFault::kNone;
+  long fault_tick = 0;
+  FaultEvent sensor_event;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  std::vector<sim::ForceImpulse> pushes;
+  long grasp_tick = -1;
+  double grasp_mass = 0.0;
+  double fault_mass = 0.0;                               // kPayloadChange
+  Eigen::Vector3d pull_force = Eigen::Vector3d::Zero();  // kPersonPull
+};
+
+}  // namespace
+
+std::string SoakSettings::validate() const {
+  if (ticks < 1) return "ticks: expected >= 1";
+  if (episode_ticks < 1500) return "episode_ticks: expected >= 1500";
+  if (!(fault_probability >= 0.0 && fault_probability <= 1.0)) {
+    return "fault_probability: expected a number in [0, 1]";
+  }
+  for (EpisodeFault kind : kinds) {
+    if (kind == EpisodeFault::kNone) return "kinds: 'none' is not a fault kind";
+  }
+  if (model_file.empty()) return "model_file: expected a robot model file";
+  if (scene_file.empty()) return "scene_file: expected a scene file";
+  if (!(mass_fraction >= 0.0 && mass_fraction < 1.0)) return "mass_fraction: expected [0, 1)";
+  if (!(noise_q >= 0.0) || !(noise_dq >= 0.0)) return "noise_q, noise_dq: expected >= 0";
+  return {};
+}
+
+SoakReport run_soak(const SoakSettings& settings) {
+  if (const std::string problem = settings.validate(); !problem.empty()) {
+    throw std::invalid_argument("soak settings: " + problem);
+  }
+  const robot::RobotModel model = robot::RobotModel::load(settings.model_file);
+  const int n = model.num_joints();
+  const Eigen::VectorXd q_ready = model.home();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  Eigen::Isometry3d X_ready;
+  {
+    robot::RobotData data(model);
+    robot::update(model, data, q_ready, zero);
+    X_ready = robot::frame_pose(model, data, model.tool_frame());
+  }
+
+  std::vector<EpisodeFault> kinds = settings.kinds;
+  if (kinds.empty()) {
+    for (int k = 1; k < kNumEpisodeFaults; ++k) kinds.push_back(static_cast<EpisodeFault>(k));
+  }
+
+  sim::PlantSettings nominal;
+  nominal.scene_file = settings.scene_file;
+  nominal.arm_joints = model.joint_names();
+  nominal.control_period = settings.controller.dt;
+  sim::PlantSettings perturbed = nominal;
+  perturbed.perturbation.link_mass_random_fraction = settings.mass_fraction;
+  perturbed.perturbation.link_mass_seed = settings.seed;
+  perturbed.perturbation.gaz_friction = true;
+  perturbed.noise.q_stddev = settings.noise_q;
+  perturbed.noise.dq_stddev = settings.noise_dq;
+  perturbed.noise.seed = settings.seed;
+  std::vector<PlantRig> rigs;
+  rigs.push_back(make_rig(nominal, n));
+  rigs.push_back(make_rig(perturbed, n));
+
+  controller::Controller controller(model, make_soak_stack(model, q_ready, X_ready, settings.stack),
+                                    settings.controller);
+  controller::Stack& stack = controller.stack();
+  const int target_id = stack.find_task(kTargetTaskName);
+  const int yield_id = stack.find_task(kYieldTaskName);
+  const int planes_id = stack.find_task(kUserPlanesName);
+  auto& target_task = static_cast<tasks::TargetTask&>(stack.task(target_id));
+  auto& planes = static_cast<tasks::CartesianHalfSpaceConstraint&>(stack.task(planes_id));
+  const tasks::CartesianLimits& box = settings.stack.cartesian;
+  const robot::JointLimits& limits = model.limits();
+
+  SoakReport report;
+  SeededRandom random(settings.seed);
+  robot::RobotState state;
+  state.resize(n);
+  analysis::RunLog log;
+  log.num_joints = n;
+  std::vector<float> tick_us;
+  tick_us.reserve(static_cast<std::size_t>(std::min<long>(settings.ticks, 20'000'000)));
+  FaultSchedule schedule(8, n);
+
+  while (report.ticks < settings.ticks) {
+    const long episode = report.episodes++;
+    const long E = std::min<long>(settings.episode_ticks, settings.ticks - report.ticks);
+    PlantRig& rig = rigs[static_cast<std::size_t>(episode % 2)];
+    const double dt = settings.controller.dt;
+
+    // ---- the plan, drawn from the seed ----
+    EpisodePlan plan;
+    if (random.bernoulli(settings.fault_probability)) {
+      plan.fault = kinds[static_cast<std::size_t>(
+          random.uniform_int(0, static_cast<long>(kinds.size()) - 1))];
+    }
+    plan.fault_tick = random.uniform_int(300, std::max<long>(300, E - 1300));
+    for (int k = 0; k < 3; ++k) {
+      plan.target[k] = random.uniform(box.p_min[k] + 0.1, box.p_max[k] - 0.1);
+    }
+    plan.target[0] = std::max(plan.target[0], 0.3);  // keep clear of the base column
+    if (plan.fault == EpisodeFault::kUnreachableTarget) {
+      const auto axis = static_cast<int>(random.uniform_int(0, 2));
+      const double beyond = random.uniform(0.2, 0.5);
+      plan.target[axis] =
+          random.bernoulli(0.5) ? box.p_max[axis] + beyond : box.p_min[axis] - beyond;
+    }
+    const long num_pushes = random.uniform_int(0, 2);
+    for (long k = 0; k < num_pushes; ++k) {
+      sim::ForceImpulse push;
+      push.start_time = random.uniform(0.2, static_cast<double>(E) * dt - 0.3);
+      push.duration = random.uniform(0.05, 0.15);
+      push.direction = random_unit(random);
+      push.magnitude = random.uniform(5.0, 30.0);
+      plan.pushes.push_back(push);
+    }
+    if (random.bernoulli(0.3)) {
+      plan.grasp_tick = random.uniform_int(100, E - 200);
+      plan.grasp_mass = random.uniform(0.2, 1.5);
+    }
+    if (plan.fault == EpisodeFault::kPayloadChange) plan.fault_mass = random.uniform(0.5, 3.0);
+    if (plan.fault == EpisodeFault::kPersonPull) {
+      const double phi = random.uniform(-1.0, 1.0);
+      plan.pull_force = random.uniform(40.0, 60.0) *
+                        Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.3).normalized();
+    }
+    schedule.clear();
+    if (is_sensor_fault(plan.fault)) {
+      plan.sensor_event =
+          random_fault_event(sensor_kind(plan.fault), plan.fault_tick, plan.fault_tick, n, random);
+      schedule.add(plan.sensor_event);
+    }
+    Eigen::VectorXd q0 = q_ready;
+    for (int i = 0; i < n; ++i) q0[i] += random.uniform(-0.05, 0.05);
+    const sim::DisturbanceSchedule pushes(plan.pushes);
+
+    // ---- reset everything to the episode's start ----
+    rig.plant->reset(q0, zero);
+    rig.robot->set_schedule(schedule);
+    rig.robot->read_state(state);
+    controller.set_payload(robot::Payload{});
+    stack.activate(target_id);
+    stack.deactivate(yield_id);
+    stack.deactivate(planes_id);
+    tasks::HalfSpace open;
+    open.normal = Eigen::Vector3d::UnitX();
+    open.offset = 1e3;
+    planes.set_plane(0, open);
+    open.normal = -Eigen::Vector3d::UnitX();
+    planes.set_plane(1, open);
+    controller.reset(state.q, state.dq);
+    target_task.reset_target(controller.data().X_Wd);
+    Eigen::Isometry3d X_Wt = controller.data().X_Wd;
+    X_Wt.translation() = plan.target;
+    target_task.set_target(X_Wt);
+    if (plan.fault != EpisodeFault::kNone) {
+      ++report.faults_injected;
+      ++report.injected_by_kind[static_cast<std::size_t>(plan.fault)];
+    }
+
+    // ---- the ticks ----
+    log.samples.resize(static_cast<std::size_t>(E));
+    long k = 0;
+    double flange_mass = 0.0;
+    bool plant_failed = false;
+    for (; k < E; ++k) {
+      if (k > 0) rig.robot->read_state(state);
+      const double t = static_cast<double>(k) * dt;
+      if (k == plan.grasp_tick) {
+        robot::Payload payload;
+        payload.mass = plan.grasp_mass;
+        controller.set_payload(payload);
+        flange_mass += plan.grasp_mass;
+      }
+      if (k == plan.fault_tick) {
+        if (plan.fault == EpisodeFault::kPayloadChange) flange_mass += plan.fault_mass;
+        if (plan.fault == EpisodeFault::kContradictoryConstraints) {
+          const double x = controller.data().X_Wd.translation().x();
+          tasks::HalfSpace below;  // x ≤ x_d − 5 cm
+          below.normal = Eigen::Vector3d::UnitX();
+          below.offset = x - 0.05;
+          tasks::HalfSpace above;  // x ≥ x_d + 5 cm
+          above.normal = -Eigen::Vector3d::UnitX();
+          above.offset = -(x + 0.05);
+          planes.set_plane(0, below);
+          planes.set_plane(1, above);
+          stack.activate(planes_id);
+        }
+      }
+      Eigen::Vector3d f_tcp = pushes.force(t);
+      if (plan.fault == EpisodeFault::kPersonPull && k >= plan.fault_tick) f_tcp += plan.pull_force;
+      rig.plant->set_point_force(rig.tcp, f_tcp);
+      rig.plant->set_point_force(rig.flange, Eigen::Vector3d(0.0, 0.0, -flange_mass * kGravity));
+
+      const auto start = std::chrono::steady_clock::now();
+      const controller::TickStatus status = controller.tick(state.q, state.dq);
+      const auto stop = std::chrono::steady_clock::now();
+      const double us = std::chrono::duration<double, std::micro>(stop - start).count();
+      tick_us.push_back(static_cast<float>(us));
+      report.worst_tick_us = std::max(report.worst_tick_us, us);
+
+      const controller::ControllerData& d = controller.data();
+      if (!d.tau.allFinite()) ++report.nan_torques;
+      if (status == controller::TickStatus::kSolverIterationLimit) ++report.solver_iteration_limits;
+      analysis::RunLogSample& s = log.samples[static_cast<std::size_t>(k)];
+      s.t = t;
+      s.behaviour = to_string(d.behaviour);
+      s.q = state.q;
+      s.dq = state.dq;
+      s.q_d = d.q_d;
+      s.dq_d = d.dq_d;
+      s.tau = d.tau;
+      s.x_a = pose7(d.context.X_Wa);
+      s.x_d = pose7(d.X_Wd);
+      s.xdot_d = d.xdot_d;
+      s.f_h = f_tcp;
+      s.solve_us = d.solve_us;
+      s.status = to_string(status);
+      if (d.saturated) s.status += "+tau_saturated";
+      if (d.rate_limited) s.status += "+rate_limited";
+      hash_vector(report.digest, d.tau);
+      hash_vector(report.digest, state.q);
+
+      rig.robot->write_torque(state.t, d.tau);
+      if (rig.plant->last_status() != sim::PlantStatus::kOk) {
+        plant_failed = true;
+        ++k;
+        break;
+      }
+    }
+    report.ticks += k;
+    log.samples.resize(static_cast<std::size_t>(k));
+
+    // ---- the episode against the limits and the documented outcome ----
+    const analysis::LimitCheckReport check = analysis::check_limits(log, limits);
+    report.limit_violations += check.violation_count;
+    report.max_excess = std::max(report.max_excess, check.max_excess);
+    report.tau_saturated_ticks += check.tau_saturated_ticks;
+    report.rate_limited_ticks += check.rate_limited_ticks;
+    for (const analysis::LimitViolation& v : check.violations) {
+      if (report.violation_examples.size() >= 20) break;
+      report.violation_examples.push_back(
+          "episode " + std::to_string(episode) + " (" + std::string(to_string(plan.fault)) +
+          ") tick " + std::to_string(v.tick) + " joint " + std::to_string(v.joint) + " " +
+          v.quantity + " = " + std::to_string(v.value) + " (limit " + std::to_string(v.limit) +
+          ")");
+    }
+    const controller::ControllerData& d = controller.data();
+    report.safe_state_entries += d.safe_state_entries;
+    std::string wrong;
+    if (plant_failed) {
+      ++report.plant_faults;
+      wrong = "the plant faulted: " + std::string(rig.plant->last_warning_name());
+    } else if (plan.fault == EpisodeFault::kNone) {
+      if (d.safe_state) ++report.unexpected_safe_states;
+    } else {
+      const FaultOutcome expected = documented_outcome(plan.fault);
+      if (d.safe_state != expected.safe_state) {
+        wrong = std::string("safe state ") + (d.safe_state ? "latched" : "not latched") + " (" +
+                std::string(to_string(d.fault)) + ")";
+      } else if (expected.safe_state && d.fault != expected.fault) {
+        wrong = "latched with " + std::string(to_string(d.fault)) + ", expected " +
+                std::string(to_string(expected.fault));
+      } else if (!expected.any_behaviour && d.behaviour != expected.behaviour) {
+        wrong = "behaviour " + std::string(to_string(d.behaviour)) + ", expected " +
+                std::string(to_string(expected.behaviour));
+      } else if (expected.x_d_in_box && !expected.safe_state &&
+                 !in_box(d.X_Wd.translation(), box)) {
+        wrong = "x_d outside the box";
+      }
+    }
+    if (!wrong.empty() && plan.fault != EpisodeFault::kNone) {
+      ++report.faults_unhandled;
+      ++report.unhandled_by_kind[static_cast<std::size_t>(plan.fault)];
+      if (report.unhandled.size() < 100) report.unhandled.push_back({episode, plan.fault, wrong});
+    }
+  }
+  if (!tick_us.empty()) {
+    const auto mid = tick_us.begin() + static_cast<std::ptrdiff_t>(tick_us.size() / 2);
+    std::nth_element(tick_us.begin(), mid, tick_us.end());
+    report.median_tick_us = *mid;
+  }
+  return report;
+}
+
+}  // namespace ahqp::faults

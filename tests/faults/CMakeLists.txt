@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(test_faults_robot test_faulty_robot.cpp)
+target_link_libraries(test_faults_robot PRIVATE ahqp::faults ahqp::robot GTest::gtest_main)
+gtest_discover_tests(test_faults_robot TEST_PREFIX faults.)
+
+# A program of its own: it replaces the global operator new to count allocations.
+add_executable(test_faults_realtime test_faults_realtime.cpp)
+target_link_libraries(test_faults_realtime PRIVATE ahqp::faults ahqp::robot GTest::gtest_main)
+gtest_discover_tests(test_faults_realtime TEST_PREFIX faults.)
+
+# Bounded libFuzzer run of every parser (ASan + UBSan), built with clang in a folder of its own.
+# Skipped (exit 77) when clang or libFuzzer is missing. The first run also builds the targets.
+add_test(NAME faults.fuzz_bounded_run
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_bounded_run.sh" "${AHQP_SOURCE_DIR}"
+          "${CMAKE_BINARY_DIR}/fuzz-clang" 45)
+set_tests_properties(faults.fuzz_bounded_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The soak runner and the documented end state of every fault, against the Panda plant.
+add_executable(test_faults_soak test_soak_runner.cpp)
+target_link_libraries(test_faults_soak PRIVATE ahqp::faults GTest::gtest_main)
+target_compile_definitions(test_faults_soak PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_faults_soak TEST_PREFIX faults. PROPERTIES TIMEOUT 600)
+
+# The stiff-wall check of issue 6 (10^2 … 10^5 N/m).
+add_executable(test_faults_wall test_stiff_wall.cpp)
+target_link_libraries(test_faults_wall PRIVATE ahqp::faults ahqp::sim GTest::gtest_main)
+target_compile_definitions(test_faults_wall PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_faults_wall TEST_PREFIX faults. PROPERTIES TIMEOUT 600)

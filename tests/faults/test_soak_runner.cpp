@@ -1,0 +1,102 @@
+// The soak runner against the Panda plant: each fault ends in its documented state, the runner
+// catches a controller whose limits are switched off, and a seed gives bit-identical runs.
+#include <ahqp/faults/soak_runner.hpp>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ahqp::faults {
+namespace {
+
+SoakSettings small_soak(long ticks, std::uint64_t seed) {
+  SoakSettings settings;
+  settings.ticks = ticks;
+  settings.seed = seed;
+  settings.episode_ticks = 2000;
+  settings.model_file = std::string(AHQP_SOURCE_DIR) + "/models/panda/panda.xml";
+  settings.scene_file = std::string(AHQP_SOURCE_DIR) + "/models/scenes/panda_table.xml";
+  return settings;
+}
+
+std::string describe(const SoakReport& report) {
+  std::string text = "violations " + std::to_string(report.limit_violations) + ", unhandled " +
+                     std::to_string(report.faults_unhandled) + ", unexpected safe states " +
+                     std::to_string(report.unexpected_safe_states) + "\n";
+  for (const UnhandledFault& u : report.unhandled) {
+    text += "  episode " + std::to_string(u.episode) + " " + std::string(to_string(u.fault)) +
+            ": " + u.what + "\n";
+  }
+  for (const std::string& v : report.violation_examples) text += "  " + v + "\n";
+  return text;
+}
+
+TEST(SoakRunner, EpisodesWithoutFaultsKeepEveryLimit) {
+  SoakSettings settings = small_soak(8000, 3);
+  settings.fault_probability = 0.0;
+  const SoakReport report = run_soak(settings);
+  EXPECT_EQ(report.ticks, 8000);
+  EXPECT_EQ(report.faults_injected, 0);
+  EXPECT_EQ(report.limit_violations, 0) << describe(report);
+  EXPECT_EQ(report.nan_torques, 0);
+  EXPECT_EQ(report.unexpected_safe_states, 0) << describe(report);
+  EXPECT_EQ(report.plant_faults, 0);
+}
+
+TEST(SoakRunner, CatchesAControllerWithItsLimitsOff) {
+  SoakSettings settings = small_soak(8000, 3);
+  settings.fault_probability = 0.0;
+  settings.stack.hard_limits = false;
+  settings.controller.limit_torque = false;
+  const SoakReport report = run_soak(settings);
+  EXPECT_GT(report.limit_violations, 0) << describe(report);
+}
+
+TEST(SoakRunner, SameSeedGivesBitIdenticalRuns) {
+  SoakSettings settings = small_soak(6000, 11);
+  const SoakReport a = run_soak(settings);
+  const SoakReport b = run_soak(settings);
+  EXPECT_EQ(a.digest, b.digest);
+  EXPECT_EQ(a.faults_injected, b.faults_injected);
+  EXPECT_EQ(a.limit_violations, b.limit_violations);
+  EXPECT_EQ(a.safe_state_entries, b.safe_state_entries);
+  EXPECT_EQ(a.injected_by_kind, b.injected_by_kind);
+  settings.seed = 12;
+  const SoakReport c = run_soak(settings);
+  EXPECT_NE(a.digest, c.digest);
+}
+
+// One fault kind per test, on the nominal plant (episode 0) and on the perturbed one (±20 %
+// masses, friction, noise; episode 1), twice each.
+class EachFault : public ::testing::TestWithParam<EpisodeFault> {};
+
+TEST_P(EachFault, EndsInItsDocumentedState) {
+  SoakSettings settings = small_soak(8000, 100 + static_cast<int>(GetParam()));
+  settings.kinds = {GetParam()};
+  settings.fault_probability = 1.0;
+  const SoakReport report = run_soak(settings);
+  EXPECT_EQ(report.faults_injected, 4);
+  EXPECT_EQ(report.faults_unhandled, 0) << describe(report);
+  EXPECT_EQ(report.nan_torques, 0);
+  EXPECT_EQ(report.plant_faults, 0);
+  const FaultOutcome expected = documented_outcome(GetParam());
+  if (expected.safe_state) {
+    EXPECT_EQ(report.safe_state_entries, 4);
+  } else {
+    EXPECT_EQ(report.safe_state_entries, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, EachFault,
+                         ::testing::Values(EpisodeFault::kNaN, EpisodeFault::kInf,
+                                           EpisodeFault::kStale, EpisodeFault::kNoise,
+                                           EpisodeFault::kDroppedCommand,
+                                           EpisodeFault::kPayloadChange, EpisodeFault::kPersonPull,
+                                           EpisodeFault::kUnreachableTarget,
+                                           EpisodeFault::kContradictoryConstraints),
+                         [](const ::testing::TestParamInfo<EpisodeFault>& info) {
+                           return std::string(to_string(info.param));
+                         });
+
+}  // namespace
+}  // namespace ahqp::faults
