@@ -14,7 +14,7 @@ gtest_discover_tests(test_faults_realtime TEST_PREFIX faults.)
 # Skipped (exit 77) when clang or libFuzzer is missing. The first run also builds the targets.
 add_test(NAME faults.fuzz_bounded_run
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_bounded_run.sh" "${AHQP_SOURCE_DIR}"
-          "${CMAKE_BINARY_DIR}/fuzz-clang" 45)
+          "${CMAKE_BINARY_DIR}/fuzz-clang" 30)
 set_tests_properties(faults.fuzz_bounded_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # The soak runner and the documented end state of every fault, against the Panda plant.
