@@ -17,7 +17,6 @@
 namespace ahqp::faults {
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kBoxTolerance = 1e-4;  // m: "x_d in the box"
 
 bool is_sensor_fault(EpisodeFault fault) {
@@ -73,12 +72,26 @@ bool in_box(const Eigen::Vector3d& p, const tasks::CartesianLimits& box) {
          (p.array() <= box.p_max.array() + kBoxTolerance).all();
 }
 
-/// One plant variant with its fault decorator and its force points.
+/// One plant variant with its fault decorator and its force point at the tool.
 struct PlantRig {
   std::unique_ptr<sim::MujocoPlant> plant;
   std::unique_ptr<FaultyRobot> robot;
-  int tcp = -1, flange = -1;
+  int tcp = -1;
 };
+
+/// A compact load of `mass` kg at the flange: a 10 cm cube, its centre 5 cm out along the flange
+/// axis (I = m (a² + a²) / 12 about each axis).
+robot::Payload compact_payload(double mass) {
+  robot::Payload payload;
+  payload.mass = mass;
+  payload.com = Eigen::Vector3d(0.0, 0.0, 0.05);
+  payload.inertia = Eigen::Matrix3d::Identity() * (mass * (0.01 + 0.01) / 12.0);
+  return payload;
+}
+
+void set_plant_payload(sim::MujocoPlant& plant, double mass) {
+  plant.set_payload(compact_payload(mass));
+}
 
 PlantRig make_rig(const sim::PlantSettings& settings, int n) {
   PlantRig rig;
@@ -89,7 +102,6 @@ PlantRig make_rig(const sim::PlantSettings& settings, int n) {
                                 " joints, the model has " + std::to_string(n));
   }
   rig.tcp = rig.plant->add_point_load("tcp");
-  rig.flange = rig.plant->add_point_load("flange");
   rig.robot = std::make_unique<FaultyRobot>(*rig.plant, FaultSchedule(8, n));
   return rig;
 }
@@ -235,6 +247,7 @@ SoakReport run_soak(const SoakSettings& settings) {
 
     // ---- reset everything to the episode's start ----
     rig.plant->reset(q0, zero);
+    set_plant_payload(*rig.plant, 0.0);
     rig.robot->set_schedule(schedule);
     rig.robot->read_state(state);
     controller.set_payload(robot::Payload{});
@@ -260,19 +273,22 @@ SoakReport run_soak(const SoakSettings& settings) {
     // ---- the ticks ----
     log.samples.resize(static_cast<std::size_t>(E));
     long k = 0;
-    double flange_mass = 0.0;
+    long entry_tick = -1;      // the tick the safe state latched, if it did
+    double flange_mass = 0.0;  // the plant's payload: grasped object plus unannounced load
     bool plant_failed = false;
     for (; k < E; ++k) {
       if (k > 0) rig.robot->read_state(state);
       const double t = static_cast<double>(k) * dt;
       if (k == plan.grasp_tick) {
-        robot::Payload payload;
-        payload.mass = plan.grasp_mass;
-        controller.set_payload(payload);
+        controller.set_payload(compact_payload(plan.grasp_mass));
         flange_mass += plan.grasp_mass;
+        set_plant_payload(*rig.plant, flange_mass);
       }
       if (k == plan.fault_tick) {
-        if (plan.fault == EpisodeFault::kPayloadChange) flange_mass += plan.fault_mass;
+        if (plan.fault == EpisodeFault::kPayloadChange) {
+          flange_mass += plan.fault_mass;
+          set_plant_payload(*rig.plant, flange_mass);
+        }
         if (plan.fault == EpisodeFault::kContradictoryConstraints) {
           const double x = controller.data().X_Wd.translation().x();
           tasks::HalfSpace below;  // x ≤ x_d − 5 cm
@@ -289,7 +305,6 @@ SoakReport run_soak(const SoakSettings& settings) {
       Eigen::Vector3d f_tcp = pushes.force(t);
       if (plan.fault == EpisodeFault::kPersonPull && k >= plan.fault_tick) f_tcp += plan.pull_force;
       rig.plant->set_point_force(rig.tcp, f_tcp);
-      rig.plant->set_point_force(rig.flange, Eigen::Vector3d(0.0, 0.0, -flange_mass * kGravity));
 
       const auto start = std::chrono::steady_clock::now();
       const controller::TickStatus status = controller.tick(state.q, state.dq);
@@ -299,6 +314,7 @@ SoakReport run_soak(const SoakSettings& settings) {
       report.worst_tick_us = std::max(report.worst_tick_us, us);
 
       const controller::ControllerData& d = controller.data();
+      if (entry_tick < 0 && d.safe_state) entry_tick = k;
       if (!d.tau.allFinite()) ++report.nan_torques;
       if (status == controller::TickStatus::kSolverIterationLimit) ++report.solver_iteration_limits;
       analysis::RunLogSample& s = log.samples[static_cast<std::size_t>(k)];
@@ -331,8 +347,16 @@ SoakReport run_soak(const SoakSettings& settings) {
     log.samples.resize(static_cast<std::size_t>(k));
 
     // ---- the episode against the limits and the documented outcome ----
-    const analysis::LimitCheckReport check = analysis::check_limits(log, limits);
+    analysis::LimitCheckSettings check_settings;
+    check_settings.max_reported = 1 << 30;  // every violation, for the breakdowns
+    const analysis::LimitCheckReport check = analysis::check_limits(log, limits, check_settings);
     report.limit_violations += check.violation_count;
+    report.violations_by_kind[static_cast<std::size_t>(plan.fault)] += check.violation_count;
+    for (const analysis::LimitViolation& v : check.violations) {
+      ++report.violations_by_quantity[v.quantity];
+      const bool at_entry = (entry_tick >= 0 && (v.tick == entry_tick || v.tick == entry_tick + 1));
+      if (at_entry) ++report.violations_at_safe_state_entry;
+    }
     report.max_excess = std::max(report.max_excess, check.max_excess);
     report.tau_saturated_ticks += check.tau_saturated_ticks;
     report.rate_limited_ticks += check.rate_limited_ticks;

@@ -13,6 +13,14 @@ namespace {
 
 using test::FakeRobot;
 
+FaultEvent make_event(FaultKind kind, long start_tick, int duration_ticks) {
+  FaultEvent event;
+  event.kind = kind;
+  event.start_tick = start_tick;
+  event.duration_ticks = duration_ticks;
+  return event;
+}
+
 // Runs `ticks` ticks, writing torque k·1 (all entries) at tick k; calls check(k, state, fake).
 template <typename Check>
 void run(FaultyRobot& robot, FakeRobot& fake, long ticks, Check check) {
@@ -50,10 +58,7 @@ TEST(FaultyRobot, EmptyScheduleIsTransparent) {
 TEST(FaultyRobot, NaNLandsInOneEntryOnItsTicksOnly) {
   FakeRobot fake;
   FaultSchedule schedule;
-  FaultEvent nan;
-  nan.kind = FaultKind::kNaN;
-  nan.start_tick = 10;
-  nan.duration_ticks = 3;
+  FaultEvent nan = make_event(FaultKind::kNaN, 10, 3);
   nan.channel = MeasuredChannel::kVelocity;
   nan.joint = 4;
   ASSERT_EQ(schedule.add(nan), FaultScheduleError::kNone);
@@ -101,10 +106,7 @@ TEST(FaultyRobot, StaleRepeatsTheLastStateThenResumes) {
   for (const int length : {1, 7, kMaxStaleTicks}) {
     FakeRobot fake;
     FaultSchedule schedule;
-    FaultEvent stale;
-    stale.kind = FaultKind::kStale;
-    stale.start_tick = 20;
-    stale.duration_ticks = length;
+    FaultEvent stale = make_event(FaultKind::kStale, 20, length);
     ASSERT_EQ(schedule.add(stale), FaultScheduleError::kNone);
     FaultyRobot robot(fake, schedule);
     run(robot, fake, 60, [length](long k, const robot::RobotState& s, const FakeRobot&) {
@@ -146,10 +148,7 @@ TEST(FaultyRobot, ScheduleChecksEventsAndCapacity) {
 TEST(FaultyRobot, NoiseHasTheRequestedStandardDeviation) {
   FakeRobot fake;
   FaultSchedule schedule;
-  FaultEvent noise;
-  noise.kind = FaultKind::kNoise;
-  noise.start_tick = 0;
-  noise.duration_ticks = 20000;
+  FaultEvent noise = make_event(FaultKind::kNoise, 0, 20000);
   noise.value = 1e-3;
   noise.velocity_noise_ratio = 10.0;
   ASSERT_EQ(schedule.add(noise), FaultScheduleError::kNone);
@@ -213,10 +212,7 @@ TEST(FaultyRobot, NoiseIsFixedBySeedAndResetReplaysIt) {
 TEST(FaultyRobot, DroppedCommandRepeatsTheLastForwardedTorque) {
   FakeRobot fake;
   FaultSchedule schedule;
-  FaultEvent drop;
-  drop.kind = FaultKind::kDroppedCommand;
-  drop.start_tick = 10;
-  drop.duration_ticks = 4;
+  FaultEvent drop = make_event(FaultKind::kDroppedCommand, 10, 4);
   ASSERT_EQ(schedule.add(drop), FaultScheduleError::kNone);
   FaultyRobot robot(fake, schedule);
   // check() sees the fake after write_torque of tick k−1: it holds k−1, or 9 while dropped.
@@ -233,10 +229,7 @@ TEST(FaultyRobot, DroppedCommandRepeatsTheLastForwardedTorque) {
 TEST(FaultyRobot, FaultsCombineOnOneTick) {
   FakeRobot fake;
   FaultSchedule schedule;
-  FaultEvent stale;
-  stale.kind = FaultKind::kStale;
-  stale.start_tick = 5;
-  stale.duration_ticks = 5;
+  FaultEvent stale = make_event(FaultKind::kStale, 5, 5);
   FaultEvent nan;
   nan.kind = FaultKind::kNaN;
   nan.start_tick = 7;

@@ -5,6 +5,7 @@
 #include <ahqp/faults/soak_stack.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/sim/spring_wall.hpp>
 #include <ahqp/tasks/target_task.hpp>
 
 #include <gtest/gtest.h>
@@ -20,16 +21,15 @@ const std::string kSource = AHQP_SOURCE_DIR;
 constexpr double kWallX = 0.45;  // m: the wall's face, normal −x, in front of the ready tool
 constexpr double kWallDampingRatio = 0.05;  // of the wall spring with a 2 kg tool mass
 
-/// The wall's force on the tool (N, W): a one-sided spring-damper of `stiffness` N/m on the tool
-/// centre point beyond x = kWallX, i.e. a flat wall touched by the tool. Applied as a point force
-/// through the plant, so the stiffness is exactly `stiffness` N/m (MuJoCo's soft contacts are
-/// mass-normalised and their stiffness depends on the impedance, see docs/reliability.md).
-Eigen::Vector3d wall_force(double stiffness, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
-  const double penetration = p.x() - kWallX;
-  if (penetration <= 0.0) return Eigen::Vector3d::Zero();
-  const double damping = 2.0 * kWallDampingRatio * std::sqrt(stiffness * 2.0);
-  const double f = std::max(0.0, stiffness * penetration + damping * v.x());
-  return Eigen::Vector3d(-f, 0.0, 0.0);
+/// A flat wall touched by the tool centre point: sim::SpringWall's penalty force of exactly
+/// `stiffness` N/m (MuJoCo's soft contacts are mass-normalised and state no stiffness in N/m).
+sim::SpringWall make_wall(double stiffness) {
+  sim::SpringWallSettings wall;
+  wall.point = Eigen::Vector3d(kWallX, 0.0, 0.0);
+  wall.normal = -Eigen::Vector3d::UnitX();
+  wall.stiffness = stiffness;
+  wall.damping = 2.0 * kWallDampingRatio * std::sqrt(stiffness * 2.0);
+  return sim::SpringWall(wall);
 }
 
 struct WallRun {
@@ -51,6 +51,7 @@ WallRun run_against_wall(double stiffness) {
   plant_settings.arm_joints = model.joint_names();
   sim::MujocoPlant plant(plant_settings);
   const int tcp = plant.add_point_load("tcp");
+  const sim::SpringWall wall = make_wall(stiffness);
 
   const Eigen::VectorXd q0 = model.home();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_joints());
@@ -74,8 +75,7 @@ WallRun run_against_wall(double stiffness) {
   for (int k = 0; k < 8000; ++k) {
     const double t = k * dt;
     plant.read_state(state);
-    const Eigen::Vector3d f_wall =
-        wall_force(stiffness, plant.point_position(tcp), plant.point_velocity(tcp));
+    const Eigen::Vector3d f_wall = wall.force(plant.point_position(tcp), plant.point_velocity(tcp));
     plant.set_point_force(tcp, f_wall);
     controller.tick(state.q, state.dq);
     plant.write_torque(state.t, controller.data().tau);

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,12 @@ struct SoakReport {
   double median_tick_us = 0.0;
   std::array<long, kNumEpisodeFaults> injected_by_kind{};
   std::array<long, kNumEpisodeFaults> unhandled_by_kind{};
+  /// Limit violations of the episodes of each kind (index 0: episodes without a fault).
+  std::array<long, kNumEpisodeFaults> violations_by_kind{};
+  /// Limit violations by quantity (q_d, dq_d, ddq_d, dddq_d, tau, dtau, xdot_d_linear, …).
+  std::map<std::string, long> violations_by_quantity;
+  /// Violations on the tick a safe state latched or the one after (the latch's own step).
+  long violations_at_safe_state_entry = 0;
   std::vector<UnhandledFault> unhandled;        ///< the first 100
   std::vector<std::string> violation_examples;  ///< the first 20 violations, one line each
   /// FNV-1a hash of every commanded τ and measured q, bit for bit: equal runs give equal digests.
