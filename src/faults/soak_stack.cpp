@@ -1,3 +1,4 @@
+#include <ahqp/controller/default_stack.hpp>
 #include <ahqp/faults/soak_stack.hpp>
 #include <ahqp/tasks/cartesian_half_space_constraint.hpp>
 #include <ahqp/tasks/clik_task.hpp>
@@ -13,10 +14,7 @@
 namespace ahqp::faults {
 
 tasks::CartesianLimits SoakStackSettings::default_box() {
-  tasks::CartesianLimits limits;
-  limits.p_min = Eigen::Vector3d(0.15, -0.5, 0.05);
-  limits.p_max = Eigen::Vector3d(0.75, 0.5, 0.85);
-  return limits;
+  return controller::default_cartesian_limits();
 }
 
 controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::VectorXd& q_ref,

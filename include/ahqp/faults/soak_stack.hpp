@@ -18,12 +18,11 @@ struct SoakStackSettings {
   bool hard_limits = true;
   double clik_gain = 10.0;       ///< K_p of (10), 1/s
   double posture_gain = 2.0;     ///< (13), 1/s
-  double regularisation = 1e-3;  ///< ρ of (11)
+  double regularisation = 1e-2;  ///< ρ of (11), as in controller::make_default_stack
   double yield_gain = 5.0;       ///< the free behaviour's yield task
   double fade_time = 0.5;        ///< s
 
-  /// x ∈ [0.15, 0.75], y ∈ [−0.5, 0.5], z ∈ [0.05, 0.85] m: the table-top workspace in front of
-  /// the Panda's base.
+  /// The default stack's box (controller::default_cartesian_limits()).
   static tasks::CartesianLimits default_box();
 };
 
