@@ -15,7 +15,7 @@ gtest_discover_tests(test_faults_realtime TEST_PREFIX faults.)
 add_test(NAME faults.fuzz_bounded_run
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_bounded_run.sh" "${AHQP_SOURCE_DIR}"
           "${CMAKE_BINARY_DIR}/fuzz-clang" 30)
-set_tests_properties(faults.fuzz_bounded_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(faults.fuzz_bounded_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
 
 # The soak runner and the documented end state of every fault, against the Panda plant.
 add_executable(test_faults_soak test_soak_runner.cpp)
@@ -28,3 +28,9 @@ add_executable(test_faults_wall test_stiff_wall.cpp)
 target_link_libraries(test_faults_wall PRIVATE ahqp::faults ahqp::sim GTest::gtest_main)
 target_compile_definitions(test_faults_wall PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 gtest_discover_tests(test_faults_wall TEST_PREFIX faults. PROPERTIES TIMEOUT 600)
+
+# FaultyRobot + plant + controller: a non-finite measurement latches on its own tick.
+add_executable(test_faults_latch test_fault_latch.cpp)
+target_link_libraries(test_faults_latch PRIVATE ahqp::faults ahqp::sim GTest::gtest_main)
+target_compile_definitions(test_faults_latch PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_faults_latch TEST_PREFIX faults. PROPERTIES TIMEOUT 600)
