@@ -33,5 +33,20 @@ ahqp_add_fuzzer(fuzz_limits_yaml
   SOURCES fuzz_limits_yaml.cpp "${AHQP_SOURCE_DIR}/src/robot/limits_file.cpp"
   LIBS yaml-cpp)
 
+# The YAML readers of the controller configuration and of scenarios: only the reader's own source
+# is instrumented; the layers it builds on (robot model, tasks, controller, plant) link as built.
+if(TARGET ahqp::controller)
+  ahqp_add_fuzzer(fuzz_controller_yaml
+    SOURCES fuzz_controller_yaml.cpp "${AHQP_SOURCE_DIR}/src/io/controller_config.cpp"
+    LIBS ahqp::controller yaml-cpp)
+  target_compile_definitions(fuzz_controller_yaml PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+endif()
+if(TARGET ahqp::scenario)
+  ahqp_add_fuzzer(fuzz_scenario_yaml
+    SOURCES fuzz_scenario_yaml.cpp "${AHQP_SOURCE_DIR}/src/scenario/scenario_file.cpp"
+    LIBS ahqp::controller ahqp::sim ahqp::analysis ahqp::render yaml-cpp)
+  target_compile_definitions(fuzz_scenario_yaml PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+endif()
+
 get_property(_fuzz_targets GLOBAL PROPERTY AHQP_FUZZ_TARGETS)
 add_custom_target(fuzzers DEPENDS ${_fuzz_targets})

@@ -20,6 +20,15 @@
 namespace ahqp::io {
 namespace {
 
+// Error messages stay on one line: a control character quoted from the file (a key with a
+// carriage return, yaml-cpp's "unknown escape character: <newline>") is shown as '?'.
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return text;
+}
+
 // Reads one YAML document, remembering where each field came from for the error messages.
 class Reader {
  public:
@@ -33,7 +42,7 @@ class Reader {
       out << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
     }
     out << ": " << field << ": " << expected;
-    throw ConfigError(out.str());
+    throw ConfigError(one_line(out.str()));
   }
 
   void require_map(const YAML::Node& node, const std::string& field) const {
@@ -229,15 +238,17 @@ std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
 
 }  // namespace
 
-ControllerConfig parse_controller_config(const std::string& yaml, const std::string& source,
-                                         const robot::RobotModel& model) {
+namespace {
+
+ControllerConfig parse_checked(const std::string& yaml, const std::string& source,
+                               const robot::RobotModel& model) {
   const Reader r(source);
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+    throw ConfigError(one_line(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                               std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg));
   }
   const int n = model.num_joints();
   r.require_map(root, "(document)");
@@ -346,6 +357,21 @@ ControllerConfig parse_controller_config(const std::string& yaml, const std::str
                std::string(controller::to_string(error)) + ")");
   }
   return config;
+}
+
+}  // namespace
+
+ControllerConfig parse_controller_config(const std::string& yaml, const std::string& source,
+                                         const robot::RobotModel& model) {
+  try {
+    return parse_checked(yaml, source, model);
+  } catch (const YAML::Exception& e) {  // e.g. a node used as a map that is not one
+    std::string where = source;
+    if (e.mark.line >= 0) {
+      where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    }
+    throw ConfigError(one_line(where + ": " + e.msg));
+  }
 }
 
 ControllerConfig load_controller_config(const std::filesystem::path& file,

@@ -12,6 +12,15 @@
 namespace ahqp::scenario {
 namespace {
 
+// Error messages stay on one line: a control character quoted from the file (a key with a
+// carriage return, yaml-cpp's "unknown escape character: <newline>") is shown as '?'.
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return text;
+}
+
 // Reads one YAML file; every error names the file and the node's line and column.
 class Reader {
  public:
@@ -23,7 +32,7 @@ class Reader {
     const YAML::Mark mark = node.Mark();
     if (mark.line >= 0) out << ':' << mark.line + 1 << ':' << mark.column + 1;
     out << ": " << what;
-    throw ScenarioError(out.str());
+    throw ScenarioError(one_line(out.str()));
   }
 
   // A map whose keys must all be in `allowed`.
@@ -439,10 +448,11 @@ Scenario load_scenario(const std::filesystem::path& file) {
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg + ")");
+    throw ScenarioError(one_line(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                 std::to_string(e.mark.column + 1) + ": not valid YAML (" + e.msg +
+                                 ")"));
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(file.string() + ": cannot read (" + e.msg + ")");
+    throw ScenarioError(one_line(file.string() + ": cannot read (" + e.msg + ")"));
   }
   const Reader r(file);
   if (!root.IsMap()) r.fail(root, "a scenario file must be a map of sections");
