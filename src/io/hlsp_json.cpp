@@ -249,6 +249,9 @@ json parse_file(const std::string& path, const Context& ctx) {
       what += " (the file is not valid JSON)";
     }
     ctx.fail("", what);
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double (e.g. 1e1299): nlohmann reports it as out_of_range.
+    ctx.fail("", std::string("a number does not fit a double (") + e.what() + ")");
   }
 }
 

@@ -107,7 +107,10 @@ class Reader {
     std::filesystem::path p = text(node, name);
     if (p.is_relative()) p = file_.parent_path() / p;
     p = p.lexically_normal();
-    if (!std::filesystem::exists(p)) fail(node, "'" + name + "': no such file " + p.string());
+    std::error_code error;  // a name too long for the file system is "no such file" too
+    if (!std::filesystem::exists(p, error)) {
+      fail(node, "'" + name + "': no such file " + p.string());
+    }
     return p;
   }
 
