@@ -49,6 +49,12 @@ function(ahqp_add_library name)
     $<BUILD_INTERFACE:${AHQP_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(ahqp_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  # Eigen objects cross library boundaries: their heap alignment follows the instruction set
+  # (64 bytes with AVX-512), so a consumer must compile for the same one or it frees the
+  # library's buffers wrongly (double free). Hence -march=native is part of the interface.
+  if(AHQP_NATIVE)
+    target_compile_options(ahqp_${name} PUBLIC -march=native)
+  endif()
   set_target_properties(ahqp_${name} PROPERTIES EXPORT_NAME ${name})
   install(TARGETS ahqp_${name} EXPORT ahqpTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

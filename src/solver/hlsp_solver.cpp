@@ -219,8 +219,8 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     report.violation = level_violation(k);
+    report.active_rows = level_active_rows(k);
     if (k >= solved) {
-      report.active_rows = 0;
       report.rank = 0;
       if (k > solved) report.iterations = 0;
     }
@@ -243,6 +243,18 @@ double HlspWorkspace::level_violation(int k) const {
   for (int i = 0; i < lv.num_inequalities(); ++i) add(level_offset_[k] + i);
   for (int i = 0; i < lv.num_bounds(); ++i) add(level_offset_[k] + c.max_inequalities + i);
   return std::sqrt(sum);
+}
+
+int HlspWorkspace::level_active_rows(int k) const {
+  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
+  int count = 0;
+  for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
+    if (row_used_[id] == 0) continue;
+    const double v = row_dot(id, x_);
+    const double tol = settings_->feasibility_tolerance * row_scale(id, x_scale);
+    if (v <= row_lower_(id) + tol || v >= row_upper_(id) - tol) ++count;
+  }
+  return count;
 }
 
 void HlspWorkspace::prepare_level(int k) {
@@ -601,12 +613,10 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
 
   int count = 0;
   for (int i = 0; i < lv.num_equalities(); ++i) fixed_ids_[count++] = -1 - i;
-  int active = 0;
   for (int j = 0; j < num_soft_; ++j) {
     const int id = soft_ids_[j];
     const double violation = row_violation(id, row_dot(id, x_));
     const bool violated = violation > settings_->feasibility_tolerance * row_scale(id, x_scale_);
-    if (side_[id] != 0 || violated) ++active;
     if (violated || row_equal_[id] != 0) {
       fixed_ids_[count++] = id;
       row_fixed_[id] = 1;
@@ -615,7 +625,6 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
       active_hard_[num_active_hard_++] = id;
     }
   }
-  report.active_rows = active;
   const int before = free_;
   fix_rows_in_basis(count);
   report.rank = before - free_;

@@ -47,6 +47,7 @@ class HlspWorkspace {
   void finish_level(int k, LevelReport& report);
   void fix_rows_in_basis(int count);
   double level_violation(int k) const;
+  int level_active_rows(int k) const;
 
   int num_variables_ = 0;
   int max_levels_ = 0;

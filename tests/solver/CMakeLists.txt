@@ -9,3 +9,8 @@ function(ahqp_solver_test name)
 endfunction()
 
 ahqp_solver_test(test_solver_random)
+ahqp_solver_test(test_solver_closed_form)
+ahqp_solver_test(test_solver_kkt_certificate)
+ahqp_solver_test(test_solver_realtime)
+ahqp_solver_test(test_solver_shipped)
+ahqp_solver_test(test_solver_invalid_input)

@@ -12,7 +12,7 @@ namespace ahqp::solver {
 /// Per-level report.
 struct LevelReport {
   double violation = 0.0;  ///< ‖r_k(x)‖₂ at the returned x (hlsp-v1 definition)
-  int active_rows = 0;     ///< inequality and bound rows of this level active at the solution
+  int active_rows = 0;     ///< inequality and bound rows of this level at or beyond a bound at x
   int iterations = 0;      ///< active-set changes while this level was being solved
   int rank = 0;            ///< directions of x this level fixed
 };

@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(test_io_hlsp_json test_io_hlsp_json.cpp)
+target_link_libraries(test_io_hlsp_json PRIVATE ahqp::io GTest::gtest_main)
+gtest_discover_tests(test_io_hlsp_json DISCOVERY_TIMEOUT 60)

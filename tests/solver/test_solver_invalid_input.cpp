@@ -1,0 +1,100 @@
+// Bad input gives kInvalidInput with the error and level named, never a crash or a solve.
+#include <ahqp/solver/hlsp_solver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace ahqp::solver {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+HlspCapacity small_capacity() {
+  return {3, {{1, 1, 1}, {2, 1, 0}}};
+}
+
+HlspProblem valid_problem() {
+  HlspProblem problem(small_capacity());
+  HlspLevel& a = problem.level(0);
+  a.A() << 1, 0, 0;
+  a.b() << 1;
+  a.C() << 0, 1, 1;
+  a.lower() << -1;
+  a.upper() << 1;
+  a.bound_index() << 2;
+  a.bound_coefficient() << 1;
+  a.bound_lower() << -kInf;
+  a.bound_upper() << 0.5;
+  HlspLevel& b = problem.level(1);
+  b.A() << 1, 1, 1, 0, 1, 0;
+  b.b() << 3, 1;
+  b.C() << 1, -1, 0;
+  b.lower() << -kInf;
+  b.upper() << kInf;
+  return problem;
+}
+
+void expect_invalid(const HlspProblem& problem, HlspError error, int level) {
+  HlspSolver solver(small_capacity());
+  const HlspResult& result = solver.solve(problem);
+  EXPECT_EQ(result.status, HlspStatus::kInvalidInput);
+  EXPECT_EQ(result.error, error) << to_string(result.error);
+  EXPECT_EQ(result.invalid_level, level);
+}
+
+TEST(HlspSolverInvalidInput, TheValidProblemSolves) {
+  HlspSolver solver(small_capacity());
+  EXPECT_EQ(solver.solve(valid_problem()).status, HlspStatus::kOptimal);
+}
+
+TEST(HlspSolverInvalidInput, NonFiniteEntriesAreNamed) {
+  HlspProblem p = valid_problem();
+  p.level(1).A()(1, 2) = kNaN;
+  expect_invalid(p, HlspError::kNonFinite, 1);
+  p = valid_problem();
+  p.level(0).b()(0) = kInf;
+  expect_invalid(p, HlspError::kNonFinite, 0);
+  p = valid_problem();
+  p.level(1).damping = kNaN;
+  expect_invalid(p, HlspError::kNonFinite, 1);
+}
+
+TEST(HlspSolverInvalidInput, CrossedOrNaNBoundsAreNamed) {
+  HlspProblem p = valid_problem();
+  p.level(0).lower()(0) = 2.0;
+  expect_invalid(p, HlspError::kLowerAboveUpper, 0);
+  p = valid_problem();
+  p.level(0).bound_upper()(0) = kNaN;
+  expect_invalid(p, HlspError::kLowerAboveUpper, 0);
+}
+
+TEST(HlspSolverInvalidInput, BadBoundIndexIsNamed) {
+  HlspProblem p = valid_problem();
+  p.level(0).bound_index()(0) = 3;
+  expect_invalid(p, HlspError::kBadIndex, 0);
+}
+
+TEST(HlspSolverInvalidInput, ProblemsLargerThanTheSolverAreRefused) {
+  HlspProblem wider({4, {{1, 1, 1}, {2, 1, 0}}});
+  expect_invalid(wider, HlspError::kSizeMismatch, -1);
+  HlspProblem deeper({3, {{1, 1, 1}, {2, 1, 0}, {1, 0, 0}}});
+  expect_invalid(deeper, HlspError::kCapacityExceeded, -1);
+  HlspProblem p = valid_problem();
+  EXPECT_EQ(p.level(0).resize(2, 0, 0), HlspError::kCapacityExceeded);
+  EXPECT_EQ(p.level(0).num_equalities(), 1);  // unchanged
+}
+
+TEST(HlspSolverInvalidInput, BadSettingsAreRefused) {
+  HlspSettings settings;
+  settings.rank_tolerance = -1.0;
+  EXPECT_EQ(settings.validate(), HlspError::kBadSettings);
+  HlspSolver solver(small_capacity(), settings);
+  const HlspResult& result = solver.solve(valid_problem());
+  EXPECT_EQ(result.status, HlspStatus::kInvalidInput);
+  EXPECT_EQ(result.error, HlspError::kBadSettings);
+}
+
+}  // namespace
+}  // namespace ahqp::solver

@@ -1,0 +1,56 @@
+// The shipped reference instances (../shared/hlsp-problems), compared under check-hlsp's rule.
+#include <ahqp/io/hlsp_json.hpp>
+#include <ahqp/io/hlsp_reference_check.hpp>
+#include <ahqp/solver/hlsp_solver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace ahqp::solver {
+namespace {
+
+TEST(HlspSolverShipped, EveryInstanceMatchesItsReference) {
+  const std::filesystem::path dir = std::filesystem::path(AHQP_SHARED_DIR) / "hlsp-problems";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    const io::HlspInstance instance = io::read_hlsp_problem(entry.path().string());
+    ASSERT_TRUE(instance.reference.present) << entry.path();
+    HlspSolver solver(instance.problem.capacity());
+    const HlspResult& result = solver.solve(instance.problem);
+    ASSERT_EQ(result.status, HlspStatus::kOptimal) << entry.path().filename();
+    std::vector<int> identity;
+    for (int k = 0; k < instance.problem.num_levels(); ++k) identity.push_back(k);
+    const io::HlspComparison comparison =
+        io::compare_with_reference(instance.problem, identity, result.x, instance.reference);
+    EXPECT_TRUE(comparison.violations_match)
+        << entry.path().filename() << ": level " << comparison.worst_level;
+    EXPECT_TRUE(comparison.x_matches)
+        << entry.path().filename() << ": |x - x_ref| = " << comparison.max_abs_x_error;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(HlspSolverShipped, ScalingSequencesMatchTheirReferences) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AHQP_SHARED_DIR) / "hlsp-problems" / "sequences";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found";
+  for (const char* name : {"scaling-n13.json", "scaling-n30.json"}) {
+    const io::HlspSequence sequence = io::read_hlsp_sequence((dir / name).string());
+    HlspSolver solver(sequence.capacity);
+    for (std::size_t t = 0; t < sequence.ticks.size(); ++t) {
+      const io::HlspTick& tick = sequence.ticks[t];
+      const HlspResult& result = solver.solve(tick.problem);
+      ASSERT_EQ(result.status, HlspStatus::kOptimal) << name << " tick " << t;
+      const auto comparison =
+          io::compare_with_reference(tick.problem, tick.level_of, result.x, tick.reference);
+      EXPECT_TRUE(comparison.violations_match && comparison.x_matches) << name << " tick " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ahqp::solver
