@@ -74,7 +74,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
     v->setZero(n);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
-  work_.setZero(std::max(largest_ls, n) + n + 1);
+  work_.setZero(3 * (largest_ls + largest_level + n) + 1);
   basis_.setIdentity(n, n);
   hard_qr_.setZero(n, n);
   hard_tau_.setZero(n);
@@ -356,36 +356,45 @@ void HlspWorkspace::activate_violated_soft() {
 bool HlspWorkspace::solve_level(int k) {
   prepare_level(k);
   if (free_ == 0) return true;
-  if (settings_->warm_start && warm_valid_[k] != 0) try_warm_jump(k);
+  const HlspLevel& lv = problem_->level(k);
+  if (num_soft_ == 0 && lv.num_equalities() == 0 && damping_ == 0.0) return true;  // empty level
+  // After a successful jump x is the minimiser of the factorised working set already: go
+  // straight to the multipliers unless a soft row had to join the set.
+  bool at_minimiser = settings_->warm_start && warm_valid_[k] != 0 && try_warm_jump(k);
   activate_violated_soft();
+  at_minimiser = at_minimiser && factor_valid_;
   for (;;) {
-    if (!factor_valid_) factorize();
-    compute_step();
-    // The part p0 only puts the active hard rows back on their bounds (rounding-size in the loop):
-    // take it, and search along the rest, which moves within the active rows' nullspace.
-    x_ += p0_;
-    p_ -= p0_;
-    double alpha = 1.0;
-    const int blocking = line_search(alpha);
-    if (blocking >= 0) {
-      x_.noalias() += alpha * p_;
-      side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
-      if (row_level_[blocking] < k) active_hard_[num_active_hard_++] = blocking;
-      factor_valid_ = false;
-    } else {
-      x_ += p_;
-      const int release = worst_multiplier();
-      if (release < 0) return true;
-      if (row_level_[release] < k) {
-        int w = 0;
-        for (int j = 0; j < num_active_hard_; ++j) {
-          if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
-        }
-        num_active_hard_ = w;
+    if (!at_minimiser) {
+      if (!factor_valid_) factorize();
+      compute_step();
+      // The part p0 only puts the active hard rows back on their bounds (rounding-size here):
+      // take it, and search along the rest, which moves within the active rows' nullspace.
+      x_ += p0_;
+      p_ -= p0_;
+      double alpha = 1.0;
+      const int blocking = line_search(alpha);
+      if (blocking >= 0) {
+        x_.noalias() += alpha * p_;
+        side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
+        if (row_level_[blocking] < k) active_hard_[num_active_hard_++] = blocking;
+        factor_valid_ = false;
+        if (--iterations_left_ <= 0) return false;
+        continue;
       }
-      side_[release] = 0;
-      factor_valid_ = false;
+      x_ += p_;
     }
+    at_minimiser = false;
+    const int release = worst_multiplier();
+    if (release < 0) return true;
+    if (row_level_[release] < k) {
+      int w = 0;
+      for (int j = 0; j < num_active_hard_; ++j) {
+        if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+      }
+      num_active_hard_ = w;
+    }
+    side_[release] = 0;
+    factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
   }
 }

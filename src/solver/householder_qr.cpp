@@ -9,14 +9,22 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
                double* work) {
   const int m = static_cast<int>(a.rows());
   const int c = static_cast<int>(a.cols());
-  for (int j = 0; j < c; ++j) perm[j] = j;
+  // work[0, c): remaining column norms (downdated), work[c, 2c): norms at the last recompute,
+  // work[2c, ...): scratch for the reflectors.
+  double* norms = work;
+  double* reference = work + c;
+  double* scratch = work + 2 * c;
+  for (int j = 0; j < c; ++j) {
+    perm[j] = j;
+    norms[j] = reference[j] = a.col(j).norm();
+  }
   const int steps = std::min(m, c);
   int rank = 0;
   for (int i = 0; i < steps; ++i) {
     int best = -1;
     double best_norm = tolerance;
     for (int j = i; j < c; ++j) {
-      const double weighted = a.col(j).segment(i, m - i).norm() * column_weight[j];
+      const double weighted = norms[j] * column_weight[j];
       if (weighted > best_norm) {
         best_norm = weighted;
         best = j;
@@ -27,13 +35,27 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
       a.col(i).swap(a.col(best));
       std::swap(perm[i], perm[best]);
       std::swap(column_weight[i], column_weight[best]);
+      std::swap(norms[i], norms[best]);
+      std::swap(reference[i], reference[best]);
     }
     double beta = 0.0;
     a.col(i).segment(i, m - i).makeHouseholderInPlace(tau[i], beta);
     a(i, i) = beta;
     if (i + 1 < c) {
       a.block(i, i + 1, m - i, c - i - 1)
-          .applyHouseholderOnTheLeft(a.col(i).segment(i + 1, m - i - 1), tau[i], work);
+          .applyHouseholderOnTheLeft(a.col(i).segment(i + 1, m - i - 1), tau[i], scratch);
+    }
+    // Downdate the remaining norms; recompute one when cancellation has eaten its digits.
+    for (int j = i + 1; j < c; ++j) {
+      if (norms[j] == 0.0) continue;
+      const double ratio = std::abs(a(i, j)) / norms[j];
+      const double left = std::max(0.0, (1.0 - ratio) * (1.0 + ratio));
+      const double estimate = norms[j] / reference[j];
+      if (left * estimate * estimate <= 1e-8) {
+        norms[j] = reference[j] = a.col(j).segment(i + 1, m - i - 1).norm();
+      } else {
+        norms[j] *= std::sqrt(left);
+      }
     }
     rank = i + 1;
   }

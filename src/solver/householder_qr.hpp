@@ -16,7 +16,8 @@ using VectorRef = Eigen::Ref<Eigen::VectorXd>;
 /// `tolerance`, and the number of reflectors made (the numerical rank) is returned.
 /// On exit the first `rank` rows of a hold R (upper triangle), the entries below the diagonal the
 /// essential parts of the reflectors, `tau` their coefficients, and `perm[j]` the original index
-/// of the column now at j (columns and weights are swapped physically). `work` needs c entries.
+/// of the column now at j (columns and weights are swapped physically). `work` needs 2c + max(m, c)
+/// entries.
 int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, double tolerance,
                double* work);
 
