@@ -376,8 +376,15 @@ bool HlspWorkspace::solve_level(int k) {
       if (blocking >= 0) {
         x_.noalias() += alpha * p_;
         side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
-        if (row_level_[blocking] < k) active_hard_[num_active_hard_++] = blocking;
-        factor_valid_ = false;
+        if (row_level_[blocking] < k) {
+          // A hard row joins the factorisation in O(n²) instead of a refactorisation.
+          if (!(factor_valid_ && append_hard_row(blocking))) {
+            active_hard_[num_active_hard_++] = blocking;
+            factor_valid_ = false;
+          }
+        } else {
+          factor_valid_ = false;
+        }
         if (--iterations_left_ <= 0) return false;
         continue;
       }
@@ -467,7 +474,60 @@ void HlspWorkspace::factorize() {
     ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
                                   ls_weight_.data(), rank_tol * max_norm, work);
   }
+  ls_tolerance_ = rank_tol * max_norm;
   factor_valid_ = true;
+}
+
+// Adds hard row `id` (its side already set) to a valid factorisation: one more reflector for
+// the hard rows, the same reflector applied to the rotated basis and to the least-squares
+// matrix, whose first free column then leaves. False (nothing changed) when the row depends on
+// the active rows or the factorisation cannot take it; the caller refactorises.
+bool HlspWorkspace::append_hard_row(int id) {
+  const int d = free_;
+  const int r = num_hard_rank_;
+  if (r >= d || num_active_hard_ != r) return false;
+  double* work = work_.data();
+  row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
+  auto col = hard_qr_.col(r).head(d);
+  if (side_[id] < 0) col = -col;
+  for (int i = 0; i < r; ++i) {
+    col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
+                                                    hard_tau_(i), work);
+  }
+  if (col.segment(r, d - r).norm() <= settings_->rank_tolerance * row_norm_(id)) return false;
+  double beta = 0.0;
+  col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
+  hard_qr_(r, r) = beta;
+  const auto essential = hard_qr_.col(r).segment(r + 1, d - r - 1);
+  rotated_.middleCols(r, d - r).applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+  active_hard_[num_active_hard_++] = id;
+  num_hard_rank_ = r + 1;
+
+  const int old_cols = d - r;
+  const int new_cols = old_cols - 1;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
+  int m = 0;
+  if (new_cols > 0 && data_rows > 0) {
+    auto G = ls_copy_.topLeftCorner(data_rows, old_cols);
+    G.applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+    for (int j = 0; j < new_cols; ++j)
+      ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
+    m = data_rows;
+  }
+  if (new_cols > 0 && damping_ > 0.0) {
+    ls_copy_.block(m, 0, new_cols, new_cols).setIdentity();
+    ls_copy_.block(m, 0, new_cols, new_cols) *= damping_;
+    m += new_cols;
+  }
+  ls_rows_ = m;
+  ls_rank_ = 0;
+  if (m > 0) {
+    ls_.topLeftCorner(m, new_cols) = ls_copy_.topLeftCorner(m, new_cols);
+    ls_weight_.head(new_cols).setOnes();
+    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, new_cols), ls_tau_.data(), ls_perm_.data(),
+                                  ls_weight_.data(), ls_tolerance_, work);
+  }
+  return true;
 }
 
 void HlspWorkspace::solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z) {

@@ -40,6 +40,7 @@ class HlspWorkspace {
   bool try_warm_jump(int k);
   void activate_violated_soft();
   void factorize();
+  bool append_hard_row(int id);
   void compute_step();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
   int line_search(double& alpha) const;
@@ -95,6 +96,7 @@ class HlspWorkspace {
   std::vector<int> ls_perm_;
   int ls_rows_ = 0;
   int ls_rank_ = 0;
+  double ls_tolerance_ = 0.0;
   bool factor_valid_ = false;
   Eigen::MatrixXd fix_qr_;  // n × (largest row count of a level)
   Eigen::VectorXd fix_tau_, fix_weight_;
