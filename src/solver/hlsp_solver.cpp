@@ -274,6 +274,7 @@ void HlspWorkspace::prepare_level(int k) {
   x_start_ = x_;
   x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   factor_valid_ = false;
+  hard_valid_ = false;
 }
 
 void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, int count) {
@@ -284,6 +285,7 @@ void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, in
     side_[ids[j]] = sides[j];
   }
   factor_valid_ = false;
+  hard_valid_ = false;
 }
 
 // Tries the previous tick's final working set of this level: solve the equality-constrained
@@ -312,6 +314,7 @@ bool HlspWorkspace::try_warm_jump(int k) {
     side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
   }
   factor_valid_ = false;
+  hard_valid_ = false;
   factorize();
   compute_step();
   x_trial_ = x_ + p_;
@@ -381,6 +384,7 @@ bool HlspWorkspace::solve_level(int k) {
           if (!(factor_valid_ && append_hard_row(blocking))) {
             active_hard_[num_active_hard_++] = blocking;
             factor_valid_ = false;
+            hard_valid_ = false;
           }
         } else {
           factor_valid_ = false;
@@ -400,6 +404,7 @@ bool HlspWorkspace::solve_level(int k) {
       }
       num_active_hard_ = w;
     }
+    if (row_level_[release] < k) hard_valid_ = false;
     side_[release] = 0;
     factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
@@ -413,36 +418,41 @@ void HlspWorkspace::factorize() {
   const int d = free_;
   double* work = work_.data();
   const double rank_tol = settings_->rank_tolerance;
-  int r = 0;
-  int kept = 0;
-  for (int j = 0; j < num_active_hard_; ++j) {
-    const int id = active_hard_[j];
-    if (r >= d) {
-      side_[id] = 0;
-      continue;
+  // The hard part (and the rotated basis) only changes with the hard working set; a change of
+  // soft rows refactorises the least-squares part alone.
+  if (!hard_valid_) {
+    int r = 0;
+    int kept = 0;
+    for (int j = 0; j < num_active_hard_; ++j) {
+      const int id = active_hard_[j];
+      if (r >= d) {
+        side_[id] = 0;
+        continue;
+      }
+      row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
+      auto col = hard_qr_.col(r).head(d);
+      if (side_[id] < 0) col = -col;
+      for (int i = 0; i < r; ++i) {
+        col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
+                                                        hard_tau_(i), work);
+      }
+      if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
+        side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
+        continue;
+      }
+      double beta = 0.0;
+      col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
+      hard_qr_(r, r) = beta;
+      active_hard_[kept++] = id;
+      ++r;
     }
-    row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-    auto col = hard_qr_.col(r).head(d);
-    if (side_[id] < 0) col = -col;
-    for (int i = 0; i < r; ++i) {
-      col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                      hard_tau_(i), work);
-    }
-    if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
-      side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
-      continue;
-    }
-    double beta = 0.0;
-    col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-    hard_qr_(r, r) = beta;
-    active_hard_[kept++] = id;
-    ++r;
+    num_active_hard_ = kept;
+    num_hard_rank_ = r;
+    rotated_.leftCols(d) = basis_.leftCols(d);
+    detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
+    hard_valid_ = true;
   }
-  num_active_hard_ = kept;
-  num_hard_rank_ = r;
-  rotated_.leftCols(d) = basis_.leftCols(d);
-  detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
-
+  const int r = num_hard_rank_;
   const int free_cols = d - r;
   const int ne = lv.num_equalities();
   double max_norm = damping_;

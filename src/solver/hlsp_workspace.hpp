@@ -98,7 +98,8 @@ class HlspWorkspace {
   int ls_rank_ = 0;
   double ls_tolerance_ = 0.0;
   bool factor_valid_ = false;
-  Eigen::MatrixXd fix_qr_;  // n × (largest row count of a level)
+  bool hard_valid_ = false;  // the hard part of the factorisation (hard_qr_, rotated_) is current
+  Eigen::MatrixXd fix_qr_;   // n × (largest row count of a level)
   Eigen::VectorXd fix_tau_, fix_weight_;
   std::vector<int> fix_perm_;
 };
