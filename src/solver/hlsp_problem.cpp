@@ -26,7 +26,7 @@ HlspError check_interval(double lower, double upper) {
 HlspLevel::HlspLevel(int num_variables, const LevelCapacity& capacity, std::string name)
     : capacity_(capacity),
       name_(std::move(name)),
-      A_(Eigen::MatrixXd::Zero(capacity.max_equalities, num_variables)),  // converted to row-major
+      A_(Eigen::MatrixXd::Zero(capacity.max_equalities, num_variables)),
       b_(Eigen::VectorXd::Zero(capacity.max_equalities)),
       C_(Eigen::MatrixXd::Zero(capacity.max_inequalities, num_variables)),
       lower_(Eigen::VectorXd::Constant(capacity.max_inequalities,

@@ -76,10 +76,11 @@ class HlspLevel {
   int num_equalities_ = 0;
   int num_inequalities_ = 0;
   int num_bounds_ = 0;
-  // Row-major: the solver reads these matrices row by row (values, projections, residuals).
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
+  // Column-major, so that blocks of them bind to Eigen::Ref<Eigen::MatrixXd> (tasks write rows
+  // into such blocks).
+  Eigen::MatrixXd A_;
   Eigen::VectorXd b_;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C_;
+  Eigen::MatrixXd C_;
   Eigen::VectorXd lower_, upper_;
   Eigen::VectorXi bound_index_;
   Eigen::VectorXd bound_coefficient_, bound_lower_, bound_upper_;
