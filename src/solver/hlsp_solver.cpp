@@ -74,7 +74,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
     v->setZero(n);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
-  work_.setZero(std::max(largest_ls, n) + n + 1);
+  work_.setZero(3 * (largest_ls + largest_level + n) + 1);
   basis_.setIdentity(n, n);
   hard_qr_.setZero(n, n);
   hard_tau_.setZero(n);
@@ -219,8 +219,8 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     report.violation = level_violation(k);
+    report.active_rows = level_active_rows(k);
     if (k >= solved) {
-      report.active_rows = 0;
       report.rank = 0;
       if (k > solved) report.iterations = 0;
     }
@@ -245,6 +245,18 @@ double HlspWorkspace::level_violation(int k) const {
   return std::sqrt(sum);
 }
 
+int HlspWorkspace::level_active_rows(int k) const {
+  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
+  int count = 0;
+  for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
+    if (row_used_[id] == 0) continue;
+    const double v = row_dot(id, x_);
+    const double tol = settings_->feasibility_tolerance * row_scale(id, x_scale);
+    if (v <= row_lower_(id) + tol || v >= row_upper_(id) - tol) ++count;
+  }
+  return count;
+}
+
 void HlspWorkspace::prepare_level(int k) {
   level_ = k;
   damping_ = problem_->level(k).damping;
@@ -262,6 +274,7 @@ void HlspWorkspace::prepare_level(int k) {
   x_start_ = x_;
   x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   factor_valid_ = false;
+  hard_valid_ = false;
 }
 
 void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, int count) {
@@ -272,6 +285,7 @@ void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, in
     side_[ids[j]] = sides[j];
   }
   factor_valid_ = false;
+  hard_valid_ = false;
 }
 
 // Tries the previous tick's final working set of this level: solve the equality-constrained
@@ -300,6 +314,7 @@ bool HlspWorkspace::try_warm_jump(int k) {
     side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
   }
   factor_valid_ = false;
+  hard_valid_ = false;
   factorize();
   compute_step();
   x_trial_ = x_ + p_;
@@ -344,36 +359,54 @@ void HlspWorkspace::activate_violated_soft() {
 bool HlspWorkspace::solve_level(int k) {
   prepare_level(k);
   if (free_ == 0) return true;
-  if (settings_->warm_start && warm_valid_[k] != 0) try_warm_jump(k);
+  const HlspLevel& lv = problem_->level(k);
+  if (num_soft_ == 0 && lv.num_equalities() == 0 && damping_ == 0.0) return true;  // empty level
+  // After a successful jump x is the minimiser of the factorised working set already: go
+  // straight to the multipliers unless a soft row had to join the set.
+  bool at_minimiser = settings_->warm_start && warm_valid_[k] != 0 && try_warm_jump(k);
   activate_violated_soft();
+  at_minimiser = at_minimiser && factor_valid_;
   for (;;) {
-    if (!factor_valid_) factorize();
-    compute_step();
-    // The part p0 only puts the active hard rows back on their bounds (rounding-size in the loop):
-    // take it, and search along the rest, which moves within the active rows' nullspace.
-    x_ += p0_;
-    p_ -= p0_;
-    double alpha = 1.0;
-    const int blocking = line_search(alpha);
-    if (blocking >= 0) {
-      x_.noalias() += alpha * p_;
-      side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
-      if (row_level_[blocking] < k) active_hard_[num_active_hard_++] = blocking;
-      factor_valid_ = false;
-    } else {
-      x_ += p_;
-      const int release = worst_multiplier();
-      if (release < 0) return true;
-      if (row_level_[release] < k) {
-        int w = 0;
-        for (int j = 0; j < num_active_hard_; ++j) {
-          if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+    if (!at_minimiser) {
+      if (!factor_valid_) factorize();
+      compute_step();
+      // The part p0 only puts the active hard rows back on their bounds (rounding-size here):
+      // take it, and search along the rest, which moves within the active rows' nullspace.
+      x_ += p0_;
+      p_ -= p0_;
+      double alpha = 1.0;
+      const int blocking = line_search(alpha);
+      if (blocking >= 0) {
+        x_.noalias() += alpha * p_;
+        side_[blocking] = static_cast<signed char>(row_dot(blocking, p_) > 0.0 ? 1 : -1);
+        if (row_level_[blocking] < k) {
+          // A hard row joins the factorisation in O(n²) instead of a refactorisation.
+          if (!(factor_valid_ && append_hard_row(blocking))) {
+            active_hard_[num_active_hard_++] = blocking;
+            factor_valid_ = false;
+            hard_valid_ = false;
+          }
+        } else {
+          factor_valid_ = false;
         }
-        num_active_hard_ = w;
+        if (--iterations_left_ <= 0) return false;
+        continue;
       }
-      side_[release] = 0;
-      factor_valid_ = false;
+      x_ += p_;
     }
+    at_minimiser = false;
+    const int release = worst_multiplier();
+    if (release < 0) return true;
+    if (row_level_[release] < k) {
+      int w = 0;
+      for (int j = 0; j < num_active_hard_; ++j) {
+        if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+      }
+      num_active_hard_ = w;
+    }
+    if (row_level_[release] < k) hard_valid_ = false;
+    side_[release] = 0;
+    factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
   }
 }
@@ -385,36 +418,41 @@ void HlspWorkspace::factorize() {
   const int d = free_;
   double* work = work_.data();
   const double rank_tol = settings_->rank_tolerance;
-  int r = 0;
-  int kept = 0;
-  for (int j = 0; j < num_active_hard_; ++j) {
-    const int id = active_hard_[j];
-    if (r >= d) {
-      side_[id] = 0;
-      continue;
+  // The hard part (and the rotated basis) only changes with the hard working set; a change of
+  // soft rows refactorises the least-squares part alone.
+  if (!hard_valid_) {
+    int r = 0;
+    int kept = 0;
+    for (int j = 0; j < num_active_hard_; ++j) {
+      const int id = active_hard_[j];
+      if (r >= d) {
+        side_[id] = 0;
+        continue;
+      }
+      row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
+      auto col = hard_qr_.col(r).head(d);
+      if (side_[id] < 0) col = -col;
+      for (int i = 0; i < r; ++i) {
+        col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
+                                                        hard_tau_(i), work);
+      }
+      if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
+        side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
+        continue;
+      }
+      double beta = 0.0;
+      col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
+      hard_qr_(r, r) = beta;
+      active_hard_[kept++] = id;
+      ++r;
     }
-    row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-    auto col = hard_qr_.col(r).head(d);
-    if (side_[id] < 0) col = -col;
-    for (int i = 0; i < r; ++i) {
-      col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                      hard_tau_(i), work);
-    }
-    if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
-      side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
-      continue;
-    }
-    double beta = 0.0;
-    col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-    hard_qr_(r, r) = beta;
-    active_hard_[kept++] = id;
-    ++r;
+    num_active_hard_ = kept;
+    num_hard_rank_ = r;
+    rotated_.leftCols(d) = basis_.leftCols(d);
+    detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
+    hard_valid_ = true;
   }
-  num_active_hard_ = kept;
-  num_hard_rank_ = r;
-  rotated_.leftCols(d) = basis_.leftCols(d);
-  detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
-
+  const int r = num_hard_rank_;
   const int free_cols = d - r;
   const int ne = lv.num_equalities();
   double max_norm = damping_;
@@ -446,7 +484,60 @@ void HlspWorkspace::factorize() {
     ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
                                   ls_weight_.data(), rank_tol * max_norm, work);
   }
+  ls_tolerance_ = rank_tol * max_norm;
   factor_valid_ = true;
+}
+
+// Adds hard row `id` (its side already set) to a valid factorisation: one more reflector for
+// the hard rows, the same reflector applied to the rotated basis and to the least-squares
+// matrix, whose first free column then leaves. False (nothing changed) when the row depends on
+// the active rows or the factorisation cannot take it; the caller refactorises.
+bool HlspWorkspace::append_hard_row(int id) {
+  const int d = free_;
+  const int r = num_hard_rank_;
+  if (r >= d || num_active_hard_ != r) return false;
+  double* work = work_.data();
+  row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
+  auto col = hard_qr_.col(r).head(d);
+  if (side_[id] < 0) col = -col;
+  for (int i = 0; i < r; ++i) {
+    col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
+                                                    hard_tau_(i), work);
+  }
+  if (col.segment(r, d - r).norm() <= settings_->rank_tolerance * row_norm_(id)) return false;
+  double beta = 0.0;
+  col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
+  hard_qr_(r, r) = beta;
+  const auto essential = hard_qr_.col(r).segment(r + 1, d - r - 1);
+  rotated_.middleCols(r, d - r).applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+  active_hard_[num_active_hard_++] = id;
+  num_hard_rank_ = r + 1;
+
+  const int old_cols = d - r;
+  const int new_cols = old_cols - 1;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
+  int m = 0;
+  if (new_cols > 0 && data_rows > 0) {
+    auto G = ls_copy_.topLeftCorner(data_rows, old_cols);
+    G.applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+    for (int j = 0; j < new_cols; ++j)
+      ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
+    m = data_rows;
+  }
+  if (new_cols > 0 && damping_ > 0.0) {
+    ls_copy_.block(m, 0, new_cols, new_cols).setIdentity();
+    ls_copy_.block(m, 0, new_cols, new_cols) *= damping_;
+    m += new_cols;
+  }
+  ls_rows_ = m;
+  ls_rank_ = 0;
+  if (m > 0) {
+    ls_.topLeftCorner(m, new_cols) = ls_copy_.topLeftCorner(m, new_cols);
+    ls_weight_.head(new_cols).setOnes();
+    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, new_cols), ls_tau_.data(), ls_perm_.data(),
+                                  ls_weight_.data(), ls_tolerance_, work);
+  }
+  return true;
 }
 
 void HlspWorkspace::solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z) {
@@ -601,12 +692,10 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
 
   int count = 0;
   for (int i = 0; i < lv.num_equalities(); ++i) fixed_ids_[count++] = -1 - i;
-  int active = 0;
   for (int j = 0; j < num_soft_; ++j) {
     const int id = soft_ids_[j];
     const double violation = row_violation(id, row_dot(id, x_));
     const bool violated = violation > settings_->feasibility_tolerance * row_scale(id, x_scale_);
-    if (side_[id] != 0 || violated) ++active;
     if (violated || row_equal_[id] != 0) {
       fixed_ids_[count++] = id;
       row_fixed_[id] = 1;
@@ -615,7 +704,6 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
       active_hard_[num_active_hard_++] = id;
     }
   }
-  report.active_rows = active;
   const int before = free_;
   fix_rows_in_basis(count);
   report.rank = before - free_;

@@ -40,6 +40,7 @@ class HlspWorkspace {
   bool try_warm_jump(int k);
   void activate_violated_soft();
   void factorize();
+  bool append_hard_row(int id);
   void compute_step();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
   int line_search(double& alpha) const;
@@ -47,6 +48,7 @@ class HlspWorkspace {
   void finish_level(int k, LevelReport& report);
   void fix_rows_in_basis(int count);
   double level_violation(int k) const;
+  int level_active_rows(int k) const;
 
   int num_variables_ = 0;
   int max_levels_ = 0;
@@ -94,8 +96,10 @@ class HlspWorkspace {
   std::vector<int> ls_perm_;
   int ls_rows_ = 0;
   int ls_rank_ = 0;
+  double ls_tolerance_ = 0.0;
   bool factor_valid_ = false;
-  Eigen::MatrixXd fix_qr_;  // n × (largest row count of a level)
+  bool hard_valid_ = false;  // the hard part of the factorisation (hard_qr_, rotated_) is current
+  Eigen::MatrixXd fix_qr_;   // n × (largest row count of a level)
   Eigen::VectorXd fix_tau_, fix_weight_;
   std::vector<int> fix_perm_;
 };

@@ -76,6 +76,8 @@ class HlspLevel {
   int num_equalities_ = 0;
   int num_inequalities_ = 0;
   int num_bounds_ = 0;
+  // Column-major, so that blocks of them bind to Eigen::Ref<Eigen::MatrixXd> (tasks write rows
+  // into such blocks).
   Eigen::MatrixXd A_;
   Eigen::VectorXd b_;
   Eigen::MatrixXd C_;
