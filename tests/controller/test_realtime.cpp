@@ -10,31 +10,9 @@
 #include <limits>
 #include <new>
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
+#include "../common/allocation_counter.hpp"
 
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using ahqp::test_support::allocation_counts;
 
 namespace ahqp::controller {
 namespace {
@@ -54,8 +32,7 @@ TEST(Realtime, TickNeverAllocates) {
     Eigen::Isometry3d X_t = testing::home_orientation_at({0.55, 0.1, 0.35});
     Eigen::Isometry3d X_d = controller.data().X_Wd;
 
-    g_allocations = 0;
-    g_counting = true;
+    const auto before = allocation_counts();
     Eigen::internal::set_is_malloc_allowed(false);
     long safe_ticks = 0;
     Eigen::VectorXd offset = Eigen::VectorXd::Zero(7), q_meas(7);
@@ -81,8 +58,7 @@ TEST(Realtime, TickNeverAllocates) {
       safe_ticks += is_fault(status) ? 1 : 0;
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << tasks::to_string(layout);
+    EXPECT_EQ((allocation_counts() - before).cpp, 0) << tasks::to_string(layout);
     EXPECT_GT(safe_ticks, 0);
     if (layout == tasks::Layout::kAugmented) {
       EXPECT_GE(controller.supervisor().num_events(), 1);

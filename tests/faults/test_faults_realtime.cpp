@@ -10,31 +10,9 @@
 #include <cstdlib>
 #include <new>
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
+#include "../common/allocation_counter.hpp"
 
-void* operator new(std::size_t size) {
-  if (counting.load()) allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using ahqp::test_support::allocation_counts;
 
 namespace ahqp::faults {
 namespace {
@@ -55,8 +33,7 @@ TEST(FaultsRealtime, FaultyRobotTicksNeverAllocate) {
   state.resize(7);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
 
-  allocations = 0;
-  counting = true;
+  const auto before = allocation_counts();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 2000; ++k) {
     robot.read_state(state);
@@ -67,8 +44,7 @@ TEST(FaultsRealtime, FaultyRobotTicksNeverAllocate) {
   const int started = robot.events_started();
   robot.set_schedule(smaller);
   Eigen::internal::set_is_malloc_allowed(true);
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ((allocation_counts() - before).cpp, 0);
   EXPECT_GT(started, 0);
 }
 

@@ -11,77 +11,9 @@
 #include <cstdlib>
 #include <new>
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<long> g_c_allocations{0};
-}  // namespace
+#include "../common/allocation_counter.hpp"
 
-// glibc's real allocator entry points; the wrappers below count and forward.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-
-void* malloc(std::size_t size) {
-  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  g_c_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
+using ahqp::test_support::allocation_counts;
 
 namespace ref = panda_reference;
 using ahqp::robot::Payload;
@@ -105,7 +37,7 @@ TEST(RobotRealtime, TickFunctionsDoNotAllocate) {
   const int tool = model.tool_frame(), link4 = model.frame_id("link4");
   double checksum = 0.0;
 
-  const long before = g_allocations.load(), c_before = g_c_allocations.load();
+  const auto before = allocation_counts();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int tick = 0; tick < 100; ++tick) {
     q(0) = 0.001 * tick;
@@ -120,17 +52,17 @@ TEST(RobotRealtime, TickFunctionsDoNotAllocate) {
                 J(0, 0) + J_point(1, 1);
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  const long after = g_allocations.load(), c_after = g_c_allocations.load();
+  const auto during = allocation_counts() - before;
 
-  EXPECT_EQ(after - before, 0);
-  EXPECT_EQ(c_after - c_before, 0);
+  EXPECT_EQ(during.cpp, 0);
+  EXPECT_EQ(during.c, 0);
   EXPECT_TRUE(std::isfinite(checksum));
   // The hooks see allocations at all (so the zeros above are meaningful): a new RobotData
   // allocates through operator new (Eigen, the impl) and through malloc (MuJoCo's mjData).
-  const long probe = g_allocations.load(), c_probe = g_c_allocations.load();
+  const auto probe = allocation_counts();
   { const RobotData another(model); }
-  EXPECT_GT(g_allocations.load(), probe);
-  EXPECT_GT(g_c_allocations.load(), c_probe);
+  EXPECT_GT(allocation_counts().cpp, probe.cpp);
+  EXPECT_GT(allocation_counts().c, probe.c);
 }
 
 }  // namespace

@@ -15,60 +15,9 @@
 #include <limits>
 #include <new>
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};    // C++ operator new
-std::atomic<long> c_allocations{0};  // C malloc family (MuJoCo's own code)
+#include "../common/allocation_counter.hpp"
 
-void count(std::atomic<long>& counter) {
-  if (counting.load(std::memory_order_relaxed)) counter.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-// glibc: the malloc family is replaceable; these count, then call glibc's implementation.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void* malloc(std::size_t size) {
-  count(c_allocations);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count(c_allocations);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count(c_allocations);
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count(c_allocations);
-  return __libc_memalign(alignment, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  count(allocations);
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using ahqp::test_support::allocation_counts;
 
 namespace ahqp::sim {
 namespace {
@@ -113,8 +62,8 @@ TEST(PlantRealtime, TicksWithForcesGraspsContactsAndNoiseNeverAllocate) {
   double contact_sum = 0.0;
   int ok_ticks = 0;
 
+  const auto before = allocation_counts();
   Eigen::internal::set_is_malloc_allowed(false);
-  counting = true;
   for (int k = 0; k < 500; ++k) {
     plant.read_state(state);
     if (!state.q.allFinite()) state.q = plant.true_q();  // the corrupted tick
@@ -135,22 +84,22 @@ TEST(PlantRealtime, TicksWithForcesGraspsContactsAndNoiseNeverAllocate) {
     contact_sum += plant.contact_normal_force(item1, container);
     for (int i = 0; i < plant.num_contacts(); ++i) contact_sum += plant.contact(i).normal_force;
   }
-  counting = false;
   Eigen::internal::set_is_malloc_allowed(true);
+  const auto during = allocation_counts() - before;
 
-  EXPECT_EQ(allocations.load(), 0);
-  EXPECT_EQ(c_allocations.load(), 0);
+  EXPECT_EQ(during.cpp, 0);
+  EXPECT_EQ(during.c, 0);
   EXPECT_EQ(ok_ticks, 500);
   EXPECT_GT(contact_sum, 0.0);
   // The hooks do count: a plain allocation of each kind is seen.
-  counting = true;
+  const auto probe_before = allocation_counts();
   auto* probe = new int(3);
   void* c_probe = std::malloc(16);
-  counting = false;
+  const auto probed = allocation_counts() - probe_before;
   delete probe;
   std::free(c_probe);
-  EXPECT_EQ(allocations.load(), 1);
-  EXPECT_EQ(c_allocations.load(), 1);
+  EXPECT_EQ(probed.cpp, 1);
+  EXPECT_EQ(probed.c, 1);
 }
 
 }  // namespace

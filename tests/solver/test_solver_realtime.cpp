@@ -14,31 +14,9 @@
 #include <filesystem>
 #include <new>
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
+#include "../common/allocation_counter.hpp"
 
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using ahqp::test_support::allocation_counts;
 
 namespace ahqp::solver {
 namespace {
@@ -46,17 +24,17 @@ namespace {
 /// Counts heap allocations (operator new and Eigen's own) inside a scope.
 class AllocationGuard {
  public:
-  AllocationGuard() {
-    g_allocations = 0;
-    g_counting = true;
+  AllocationGuard() : before_(allocation_counts()) {
     Eigen::internal::set_is_malloc_allowed(false);
   }
   ~AllocationGuard() { stop(); }
   long stop() {
     Eigen::internal::set_is_malloc_allowed(true);
-    g_counting = false;
-    return g_allocations.load();
+    return (allocation_counts() - before_).cpp;
   }
+
+ private:
+  ahqp::test_support::AllocationCounts before_;
 };
 
 // A Panda-like stack (13 variables, 5 levels) whose ticks drift slowly, take the target level
