@@ -135,8 +135,8 @@ ControllerError Controller::set_cartesian_reference(const Eigen::Isometry3d& X_W
   return ControllerError::kNone;
 }
 
-void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& dq) {
+void Controller::load_measured_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& dq) {
   tasks::TickContext& c = data_.context;
   robot::update(model_, robot_data_, q, dq);
   c.q = q;
@@ -146,6 +146,12 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   c.H = robot::mass_matrix(robot_data_);
   c.m = robot::bias(robot_data_);
   c.g = robot::gravity(robot_data_);
+}
+
+void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  load_measured_state(q, dq);
+  tasks::TickContext& c = data_.context;
   c.q_d_prev = q;
   c.dq_d_prev.setZero();
   c.ddq_d_prev.setZero();
@@ -239,17 +245,10 @@ bool Controller::update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
     data_.status = TickStatus::kMeasurementOutOfRange;
     return false;
   }
-  tasks::TickContext& c = data_.context;
-  robot::update(model_, robot_data_, q, dq);
-  c.q = q;
-  c.dq = dq;
+  load_measured_state(q, dq);
   data_.q_valid = q;
   data_.dq_valid = dq;
-  c.X_Wa = robot::frame_pose(model_, robot_data_, frame_);
-  robot::frame_jacobian(model_, robot_data_, frame_, c.J);
-  c.H = robot::mass_matrix(robot_data_);
-  c.m = robot::bias(robot_data_);
-  c.g = robot::gravity(robot_data_);
+  tasks::TickContext& c = data_.context;
   if (!stack_.layout().augmented()) {
     c.X_Wd_prev = X_Wd_classical_;
     c.xdot_d_ref = xdot_d_classical_;

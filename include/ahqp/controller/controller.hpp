@@ -123,6 +123,9 @@ class Controller {
   const solver::HlspResult& result() const;
 
  private:
+  /// The model at the measured (q, q̇) and the context rows read from it: x_a, J, H, m, g.
+  void load_measured_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                           const Eigen::Ref<const Eigen::VectorXd>& dq);
   // The stages of one tick, in order (DESIGN.md).
   bool update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
                     const Eigen::Ref<const Eigen::VectorXd>& dq);
