@@ -2,6 +2,7 @@
 #include <ahqp/controller/joint_impedance.hpp>
 #include <ahqp/tasks/so3.hpp>
 #include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/velocity_interval.hpp>
 #include <ahqp/tasks/yield_task.hpp>
 
 #include <algorithm>
@@ -15,6 +16,9 @@ namespace {
 bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return v.allFinite();
 }
+
+// The safe state brakes at this fraction of the joints' acceleration and jerk limits.
+constexpr double kSafeBrakingFraction = 0.999;
 
 bool valid_gains(const Eigen::VectorXd& gains, int n) {
   return gains.size() == n && gains.allFinite() && (gains.array() >= 0.0).all();
@@ -105,6 +109,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   data_.q_d = data_.dq_d = data_.ddq_d = zero;
   data_.tau = data_.tau_unlimited = data_.tau_prev = zero;
   data_.q_valid = data_.dq_valid = data_.q_d_safe = zero;
+  data_.dq_d_safe = data_.ddq_d_safe = zero;
   data_.chi = Eigen::VectorXd::Zero(layout.num_variables());
   data_.chi_other = data_.chi;
   reset(model.home(), zero);
@@ -176,6 +181,8 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   data_.q_valid = q;
   data_.dq_valid = dq;
   data_.q_d_safe = q;
+  data_.dq_d_safe.setZero();
+  data_.ddq_d_safe.setZero();
   data_.status = data_.fault = TickStatus::kOk;
   data_.safe_state = data_.saturated = data_.rate_limited = false;
   data_.ticks = data_.tau_saturated_ticks = data_.rate_limited_ticks = 0;
@@ -203,8 +210,11 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
     safe_state_command();
     return data_.status;
   }
-  // The last safe reference, should a stage of this tick fail: the q_d of the last good tick.
+  // The last safe reference, should a stage of this tick fail: the references of the last good
+  // tick, from which the safe state brakes.
   data_.q_d_safe = data_.context.q_d_prev;
+  data_.dq_d_safe = data_.context.dq_d_prev;
+  data_.ddq_d_safe = data_.context.ddq_d_prev;
   if (!update_model(q, dq)) {
     enter_safe_state(data_.status);
     return data_.status;
@@ -391,14 +401,29 @@ void Controller::enter_safe_state(TickStatus fault) {
   data_.safe_state = true;
   ++data_.safe_state_entries;
   if (!data_.q_d_safe.allFinite()) data_.q_d_safe = data_.q_valid;
+  if (!data_.dq_d_safe.allFinite() || !data_.ddq_d_safe.allFinite()) {
+    data_.dq_d_safe.setZero();
+    data_.ddq_d_safe.setZero();
+  }
   safe_state_command();
 }
 
 void Controller::safe_state_command() {
   const robot::JointLimits& limits = model_.limits();
+  // Brake q̇_d to 0 within q̈_max and q⃛_max (a margin of 0.1 % for the rounding), integrating q_d,
+  // then hold. The joint limits' viability bound left room for a stop at half these limits.
+  const double dt = settings_.dt;
+  for (Eigen::Index i = 0; i < data_.q_d_safe.size(); ++i) {
+    const double v = tasks::braking_step(data_.dq_d_safe(i), data_.ddq_d_safe(i),
+                                         kSafeBrakingFraction * limits.ddq_max(i),
+                                         kSafeBrakingFraction * limits.dddq_max(i), dt);
+    data_.ddq_d_safe(i) = (v - data_.dq_d_safe(i)) / dt;
+    data_.dq_d_safe(i) = v;
+    data_.q_d_safe(i) += v * dt;
+  }
   data_.q_d = data_.q_d_safe;
-  data_.dq_d.setZero();
-  data_.ddq_d.setZero();
+  data_.dq_d = data_.dq_d_safe;
+  data_.ddq_d = data_.ddq_d_safe;
   data_.xdot_d.setZero();
   const tasks::TickContext& c = data_.context;
   data_.e_q = (data_.q_valid - data_.q_d).cwiseAbs().maxCoeff();

@@ -21,6 +21,10 @@ Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptio
   const tasks::VariableLayout layout{options.layout, model.num_joints(), options.m};
   Stack stack(layout, options.fade_time);
   const int hard = stack.add_level("hard");
+  // The torque rows (19) sit in their own level right below the kinematic limits: the joint and
+  // x_d limits are never traded against them, and they hold whenever the kinematic limits leave
+  // a torque-feasible motion (docs/notation.md, "torque rows").
+  const int torque = options.torque_limits ? stack.add_level("torque") : -1;
   const int clik = stack.add_level("clik");
   const int target = stack.add_level("target");
   const int posture = stack.add_level("posture");
@@ -38,8 +42,8 @@ Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptio
         std::make_shared<tasks::CartesianLimitsConstraint>(options.cartesian_limits), hard);
   }
   if (options.torque_limits) {
-    made.torque_limits =
-        stack.add_task(std::make_shared<tasks::TorqueLimitsConstraint>(options.torque_scale), hard);
+    made.torque_limits = stack.add_task(
+        std::make_shared<tasks::TorqueLimitsConstraint>(options.torque_scale), torque);
   }
   made.clik = stack.add_task(std::make_shared<tasks::ClikTask>(options.K_p), clik);
   if (layout.augmented()) {

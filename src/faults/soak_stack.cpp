@@ -26,6 +26,7 @@ controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::V
   layout.m = 6;
   controller::Stack stack(layout, settings.fade_time);
   const int hard = stack.add_level("hard");
+  const int torque = stack.add_level("torque");  // (19) below the kinematic limits, as by default
   const int user = stack.add_level("user");
   const int clik = stack.add_level("clik");
   const int target = stack.add_level("target");
@@ -35,7 +36,7 @@ controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::V
   if (settings.hard_limits) {
     stack.add_task(std::make_shared<tasks::JointLimitsConstraint>(), hard);
     stack.add_task(std::make_shared<tasks::CartesianLimitsConstraint>(settings.cartesian), hard);
-    stack.add_task(std::make_shared<tasks::TorqueLimitsConstraint>(), hard);
+    stack.add_task(std::make_shared<tasks::TorqueLimitsConstraint>(), torque);
   }
   // Placeholders: a test moves them so that they contradict (x ≥ a with a > b, x ≤ b).
   std::vector<tasks::HalfSpace> planes(2);

@@ -1,5 +1,9 @@
+#include <ahqp/robot/joint_limits.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
 #include <ahqp/tasks/velocity_interval.hpp>
+
+#include <algorithm>
+#include <cmath>
 
 namespace ahqp::tasks {
 
@@ -11,6 +15,10 @@ void CartesianLimitsConstraint::write(const TickContext& context, TaskRows& rows
   const VariableLayout& layout = context.layout;
   const double dt = context.dt;
   const Eigen::Vector3d p_d = context.X_Wd_prev.translation();
+  // The tool's speed limits bound norms; a component bound of norm/√3 keeps the norm inside.
+  const double inv_sqrt3 = 1.0 / std::sqrt(3.0);
+  const double norm_max[2] = {context.limits->tool_linear_velocity_max,
+                              context.limits->tool_angular_velocity_max};
   for (int r = 0; r < layout.xdot_size(); ++r) {
     VelocityInterval interval;
     if (limits_.position && r < 3) {
@@ -18,7 +26,9 @@ void CartesianLimitsConstraint::write(const TickContext& context, TaskRows& rows
                                    limits_.braking_fraction * limits_.xddot_max(r), dt);
     }
     if (limits_.velocity) {
-      interval = intersect_in_priority(interval, velocity_interval(limits_.xdot_max(r)));
+      double v_max = limits_.xdot_max(r);
+      if (norm_max[r / 3] > 0.0) v_max = std::min(v_max, norm_max[r / 3] * inv_sqrt3);
+      interval = intersect_in_priority(interval, velocity_interval(v_max));
     }
     if (limits_.acceleration) {
       interval = intersect_in_priority(

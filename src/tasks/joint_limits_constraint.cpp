@@ -14,9 +14,15 @@ void JointLimitsConstraint::write(const TickContext& context, TaskRows& rows) co
   const double s = settings_.scale;
   for (int i = 0; i < context.layout.n; ++i) {
     VelocityInterval interval;
-    if (settings_.position) {
-      interval = position_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i),
-                                   settings_.braking_fraction * s * limits.ddq_max(i), dt);
+    const double decel = settings_.braking_fraction * s * limits.ddq_max(i);
+    if (settings_.position && settings_.jerk) {
+      interval = viability_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i),
+                                    context.dq_d_prev(i), context.ddq_d_prev(i), decel,
+                                    settings_.braking_jerk_fraction * s * limits.dddq_max(i),
+                                    s * limits.dddq_max(i), dt);
+    } else if (settings_.position) {
+      interval =
+          position_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i), decel, dt);
     }
     if (settings_.velocity) {
       VelocityInterval velocity = velocity_interval(s * limits.dq_max(i));

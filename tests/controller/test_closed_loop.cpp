@@ -69,65 +69,106 @@ TEST(ClosedLoop, TargetOutsideTheBoxStopsTheReferenceOnTheBox) {
 // reference motion over the Panda's limits during a run (0 when none is exceeded).
 struct LimitMonitor {
   explicit LimitMonitor(double torque_scale_in)
-      : data(panda()), torque_scale(torque_scale_in), tau(7) {}
+      : data(panda()), torque_scale(torque_scale_in), tau(7), ddq_prev(Eigen::VectorXd::Zero(7)) {}
   void check(const ControllerData& d, const Eigen::VectorXd& q_meas,
              const Eigen::VectorXd& dq_meas) {
     const robot::JointLimits& limits = panda().limits();
     robot::update(panda(), data, q_meas, dq_meas);
+    // The torque at zero acceleration (gravity and Coriolis): above the limit no motion helps.
+    robot::inverse_dynamics(panda(), data, Eigen::VectorXd::Zero(7), tau);
+    for (int i = 0; i < 7; ++i) {
+      bias_ratio = std::max(bias_ratio, std::abs(tau(i)) / (torque_scale * limits.tau_max(i)));
+    }
     robot::inverse_dynamics(panda(), data, d.ddq_d, tau);
     for (int i = 0; i < 7; ++i) {
       excess = std::max({excess, (d.q_d(i) - limits.q_max(i)) / std::abs(limits.q_max(i)),
                          (limits.q_min(i) - d.q_d(i)) / std::abs(limits.q_min(i)),
                          std::abs(d.dq_d(i)) / limits.dq_max(i) - 1.0,
                          std::abs(d.ddq_d(i)) / limits.ddq_max(i) - 1.0,
+                         std::abs(d.ddq_d(i) - ddq_prev(i)) / 1e-3 / limits.dddq_max(i) - 1.0,
                          std::abs(tau(i)) / (torque_scale * limits.tau_max(i)) - 1.0});
+      jerk_ratio =
+          std::max(jerk_ratio, std::abs(d.ddq_d(i) - ddq_prev(i)) / 1e-3 / limits.dddq_max(i));
       position_reach = std::max(position_reach, std::max(d.q_d(i) - limits.q_max(i) + 0.05,
                                                          limits.q_min(i) + 0.05 - d.q_d(i)));
       speed_ratio = std::max(speed_ratio, std::abs(d.dq_d(i)) / limits.dq_max(i));
       torque_ratio = std::max(torque_ratio, std::abs(tau(i)) / (torque_scale * limits.tau_max(i)));
+      torque_bound_ticks += std::abs(tau(i)) > (1.0 - 1e-6) * torque_scale * limits.tau_max(i);
     }
+    ddq_prev = d.ddq_d;
   }
   robot::RobotData data;
   double torque_scale;
-  Eigen::VectorXd tau;
+  Eigen::VectorXd tau, ddq_prev;
   double excess = -1.0, position_reach = -1.0, speed_ratio = 0.0, torque_ratio = 0.0;
+  double jerk_ratio = 0.0, bias_ratio = 0.0;
+  long torque_bound_ticks = 0;  ///< joint-ticks with |τ_i| on its (scaled) limit
 };
 
+// The 10 s drive: a posture reference far outside the joint ranges with a high gain, and targets
+// that jump across the workspace every 1.5 s, so that the joints run into their position,
+// velocity, acceleration and jerk limits and the reference motion into the torque limit (19),
+// with τ_max scaled by `torque_scale` (the rows off when `torque_rows` is false).
+DefaultStackOptions drive_options() {
+  DefaultStackOptions options;
+  options.posture_gain = 50.0;
+  options.target.max_linear_speed = 3.0;
+  options.target.smoothing_time = 0.0;
+  options.target.K_t = 50.0;
+  return options;
+}
+
+// The posture reference of the drive, far outside every joint's range.
+void aim_posture_far(Controller& controller, const DefaultStackIds& ids) {
+  Eigen::VectorXd q_far(7);
+  q_far << 4.0, 3.0, -4.0, 1.0, 4.0, 5.0, -4.0;
+  static_cast<tasks::PostureTask&>(controller.stack().task(ids.posture)).set_reference(q_far);
+}
+
+LimitMonitor drive_into_the_limits(double torque_scale, bool torque_rows, long* hard_ticks) {
+  DefaultStackOptions options = drive_options();
+  options.torque_scale = torque_scale;
+  options.torque_limits = torque_rows;
+  DefaultStackIds ids;
+  Controller controller(panda(), make_default_stack(panda(), options, &ids),
+                        testing::kinematic_settings());
+  aim_posture_far(controller, ids);
+  KinematicLoop loop(controller);
+  LimitMonitor monitor(torque_scale);
+  const Eigen::Vector3d targets[] = {{0.8, 0.4, 0.8}, {0.2, -0.5, 0.1}, {0.7, -0.3, 0.9}};
+  for (int k = 0; k < 10000; ++k) {
+    if (k % 1500 == 0)
+      target_of(controller, ids).set_target(home_orientation_at(targets[k / 1500 % 3]));
+    const Eigen::VectorXd q_meas = loop.q, dq_meas = loop.dq;
+    const TickStatus status = loop.step();
+    EXPECT_FALSE(is_fault(status)) << to_string(status) << " at tick " << k;
+    if (is_fault(status)) break;
+    monitor.check(controller.data(), q_meas, dq_meas);
+  }
+  *hard_ticks = controller.data().active_inequality_ticks;
+  return monitor;
+}
+
 TEST(ClosedLoop, TenSecondsDrivenIntoTheLimitsNeverExceedsOne) {
-  // A posture reference far outside the joint ranges with a high gain, and targets that jump
-  // across the workspace every 1.5 s: the joints run into their position, velocity and
-  // acceleration limits, with the torque rows (19) in the hard level. (With the Panda's τ_max
-  // they do not bind under the acceleration limits; a scaled-down τ_max that binds conflicts with
-  // the braking bound, which assumes 0.5 q̈_max is available: see docs/controller.md.)
-  for (double torque_scale : {1.0}) {
-    DefaultStackOptions options;
-    options.posture_gain = 50.0;
-    options.torque_scale = torque_scale;
-    options.target.max_linear_speed = 3.0;
-    options.target.smoothing_time = 0.0;
-    options.target.K_t = 50.0;
-    DefaultStackIds ids;
-    Controller controller(panda(), make_default_stack(panda(), options, &ids),
-                          testing::kinematic_settings());
-    Eigen::VectorXd q_far(7);
-    q_far << 4.0, 3.0, -4.0, 1.0, 4.0, 5.0, -4.0;
-    static_cast<tasks::PostureTask&>(controller.stack().task(ids.posture)).set_reference(q_far);
-    KinematicLoop loop(controller);
-    LimitMonitor monitor(torque_scale);
-    const Eigen::Vector3d targets[] = {{0.8, 0.4, 0.8}, {0.2, -0.5, 0.1}, {0.7, -0.3, 0.9}};
-    for (int k = 0; k < 10000; ++k) {
-      if (k % 1500 == 0)
-        target_of(controller, ids).set_target(home_orientation_at(targets[k / 1500 % 3]));
-      const Eigen::VectorXd q_meas = loop.q, dq_meas = loop.dq;
-      ASSERT_NO_FAULT(loop.step(), k);
-      monitor.check(controller.data(), q_meas, dq_meas);
-    }
+  // With the Panda's τ_max and with 0.7 τ_max: the largest gravity and Coriolis torque of the
+  // drive is 0.57 τ_max, so 0.7 leaves a motion that holds every limit, and the torque rows bind.
+  for (double torque_scale : {1.0, 0.7}) {
+    long hard_ticks = 0;
+    const LimitMonitor monitor = drive_into_the_limits(torque_scale, true, &hard_ticks);
     EXPECT_LE(monitor.excess, 1e-9) << "torque scale " << torque_scale;
-    // Not vacuous: some joint came within 0.05 rad of a position limit and ran at full speed.
+    // Not vacuous: some joint came within 0.05 rad of a position limit, ran at full speed, and
+    // changed its acceleration at the jerk limit; the torque rows bound the reference motion.
     EXPECT_GT(monitor.position_reach, 0.0);
     EXPECT_GT(monitor.speed_ratio, 0.99);
-    EXPECT_GT(controller.data().active_inequality_ticks, 1000);
+    EXPECT_GT(monitor.jerk_ratio, 0.99);
+    EXPECT_GT(monitor.torque_ratio, 0.99);
+    EXPECT_GT(monitor.torque_bound_ticks, torque_scale < 1.0 ? 100 : 0) << torque_scale;
+    EXPECT_LT(monitor.bias_ratio, 1.0) << "torque scale " << torque_scale;
+    EXPECT_GT(hard_ticks, 1000);
   }
+  // Without the torque rows the same drive exceeds 0.7 τ_max: they are what keeps it.
+  long hard_ticks = 0;
+  EXPECT_GT(drive_into_the_limits(0.7, false, &hard_ticks).torque_ratio, 1.05);
 }
 
 TEST(ClosedLoop, TransitionsAreSmoothByTheFadeAlone) {
@@ -207,6 +248,8 @@ TEST(ClosedLoop, NonFiniteInputsLatchTheSafeStateWithinTheSameTick) {
       target_of(controller, ids).set_target(home_orientation_at({0.5, 0.1, 0.4}));
       for (int k = 0; k < 300; ++k) ASSERT_NO_FAULT(loop.step(), k);
       const Eigen::VectorXd q_d_before = controller.data().q_d;
+      const Eigen::VectorXd dq_d_before = controller.data().dq_d;
+      const Eigen::VectorXd ddq_d_before = controller.data().ddq_d;
       Eigen::VectorXd q = loop.q, dq = loop.dq;
       TickStatus expected = TickStatus::kNonFiniteMeasurement;
       switch (where) {
@@ -240,14 +283,74 @@ TEST(ClosedLoop, NonFiniteInputsLatchTheSafeStateWithinTheSameTick) {
       const ControllerData& data = controller.data();
       EXPECT_TRUE(data.safe_state);
       EXPECT_TRUE(data.tau.allFinite());
-      EXPECT_EQ(data.dq_d, Eigen::VectorXd::Zero(7));
-      EXPECT_LT((data.q_d - q_d_before).norm(), 1e-12);
+      // The latch tick is the first step of the braking: from the last good tick's q̇_d, within
+      // the acceleration and jerk limits, with q_d integrated.
+      const robot::JointLimits& limits = panda().limits();
+      for (int i = 0; i < 7; ++i) {
+        const double ddq = (data.dq_d(i) - dq_d_before(i)) / 1e-3;
+        EXPECT_LE(std::abs(ddq), limits.ddq_max(i)) << "case " << where << " joint " << i;
+        EXPECT_LE(std::abs(ddq - ddq_d_before(i)) / 1e-3, limits.dddq_max(i)) << "joint " << i;
+        EXPECT_LE(std::abs(data.dq_d(i)), std::abs(dq_d_before(i)) + 1e-12) << "joint " << i;
+      }
+      EXPECT_LT((data.q_d - (q_d_before + data.dq_d * 1e-3)).norm(), 1e-12);
       // Held on the next ticks, with finite torques within the limits.
       if (where == 4) controller.settings().K_qp(1) = 600.0;
       EXPECT_EQ(controller.tick(loop.q, loop.dq), TickStatus::kSafeStateHeld);
       EXPECT_TRUE(controller.data().tau.allFinite());
       EXPECT_LE((controller.data().tau.cwiseAbs() - panda().limits().tau_max).maxCoeff(), 0.0);
     }
+  }
+}
+
+TEST(ClosedLoop, SafeStateBrakesWithinTheAccelerationAndJerkLimitsThenHolds) {
+  // The drive of the limits test, a NaN in q̇ at different moments of it: from the latch on, q̇_d
+  // brakes to 0 within q̈_max and q⃛_max (finite differences of the references, as the limit
+  // checker takes them), q_d is the integral of q̇_d and stays in its range, then both hold.
+  const robot::JointLimits& limits = panda().limits();
+  for (int latch : {150, 400, 900}) {
+    DefaultStackIds ids;
+    Controller controller(panda(), make_default_stack(panda(), drive_options(), &ids),
+                          testing::kinematic_settings());
+    aim_posture_far(controller, ids);
+    target_of(controller, ids).set_target(home_orientation_at({0.2, -0.5, 0.1}));
+    KinematicLoop loop(controller);
+    for (int k = 0; k < latch; ++k) ASSERT_NO_FAULT(loop.step(), k);
+    Eigen::VectorXd q_d = controller.data().q_d, dq_d = controller.data().dq_d;
+    Eigen::VectorXd ddq_d = controller.data().ddq_d;
+    const double speed_at_latch = dq_d.cwiseAbs().maxCoeff();
+    Eigen::VectorXd dq_bad = loop.dq;
+    dq_bad(2) = std::numeric_limits<double>::quiet_NaN();
+    int stopped_at = -1;
+    for (int k = 0; k < 1000; ++k) {
+      const TickStatus status = k == 0 ? controller.tick(loop.q, dq_bad) : loop.step();
+      if (k == 0) {
+        EXPECT_EQ(status, TickStatus::kNonFiniteMeasurement);
+        loop.q = controller.data().q_d;
+        loop.dq = controller.data().dq_d;
+      } else {
+        EXPECT_EQ(status, TickStatus::kSafeStateHeld);
+      }
+      const ControllerData& d = controller.data();
+      for (int i = 0; i < 7; ++i) {
+        const double ddq = (d.dq_d(i) - dq_d(i)) / 1e-3;
+        ASSERT_LE(std::abs(ddq), limits.ddq_max(i)) << "latch " << latch << " +" << k << " j" << i;
+        ASSERT_LE(std::abs(ddq - ddq_d(i)) / 1e-3, limits.dddq_max(i) * (1 + 1e-9))
+            << "latch " << latch << " +" << k << " joint " << i;
+        ASSERT_NEAR(d.q_d(i), q_d(i) + d.dq_d(i) * 1e-3, 1e-12);
+        ASSERT_LE(d.q_d(i), limits.q_max(i));
+        ASSERT_GE(d.q_d(i), limits.q_min(i));
+      }
+      if (stopped_at < 0 && d.dq_d.isZero(0.0) && d.ddq_d.isZero(0.0)) stopped_at = k;
+      if (stopped_at >= 0) EXPECT_TRUE(d.dq_d.isZero(0.0)) << "moves again at +" << k;
+      q_d = d.q_d;
+      dq_d = d.dq_d;
+      ddq_d = d.ddq_d;
+      ASSERT_TRUE(d.tau.allFinite());
+    }
+    // Moving at the latch (not vacuous), at rest well within the 1 s: v/q̈_max + ramps < 0.5 s.
+    EXPECT_GT(speed_at_latch, 0.5) << "latch " << latch;
+    EXPECT_GE(stopped_at, 1) << "latch " << latch;
+    EXPECT_LT(stopped_at, 500) << "latch " << latch;
   }
 }
 

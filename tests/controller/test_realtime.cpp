@@ -45,7 +45,8 @@ TEST(Realtime, TickNeverAllocates) {
         controller.set_cartesian_reference(X_d, tasks::Vector6d::Zero());
       }
       if (k == 800) controller.stack().remove(ids.posture);
-      if (k == 1400) controller.stack().insert(ids.posture, 3);
+      if (k == 1400)
+        controller.stack().insert(ids.posture, controller.stack().find_level("posture"));
       // A push the kinematic loop cannot see: the measured q drifts 0.03 rad from q_d, then back.
       if (k >= 1500 && k < 1800) offset(0) += 1e-4;
       if (k >= 2000 && k < 2300) offset(0) -= 1e-4;

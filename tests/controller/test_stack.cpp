@@ -92,28 +92,33 @@ TEST(Stack, RemovingOrAddingALowerTaskLeavesHigherResidualsUnchanged) {
   Stack& stack = controller.stack();
   solver::HlspProblem problem(stack.capacity());
   solver::HlspSolver solver(stack.capacity());
+  // The levels above the posture: hard, torque, clik, target.
+  const int target_level = stack.find_level("target");
+  ASSERT_EQ(target_level, 3);
   for (int k = 0; k < 1500; ++k) {
     ASSERT_FALSE(is_fault(loop.step()));
     if (k % 100 != 99) continue;
     const tasks::TickContext& context = controller.data().context;
-    double with[3], without[3];
+    double with[4], without[4];
     stack.insert(ids.posture, stack.find_level("posture"));
     stack.finish_transition();
     stack.advance(context);
     ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
     const solver::HlspResult& r1 = solver.solve(problem);
-    for (int level = 0; level < 3; ++level) with[level] = r1.levels[level].violation;
+    for (int level = 0; level <= target_level; ++level) with[level] = r1.levels[level].violation;
     stack.remove(ids.posture);
     stack.advance(context);
     ASSERT_EQ(stack.assemble(context, false, problem), solver::HlspError::kNone);
     const solver::HlspResult& r2 = solver.solve(problem);
-    for (int level = 0; level < 3; ++level) without[level] = r2.levels[level].violation;
-    for (int level = 0; level < 3; ++level) {
+    for (int level = 0; level <= target_level; ++level) {
+      without[level] = r2.levels[level].violation;
+    }
+    for (int level = 0; level <= target_level; ++level) {
       EXPECT_NEAR(with[level], without[level], 1e-9) << "level " << level << " tick " << k;
     }
     // The target level is really in conflict with the box (its residual is not zero).
     if (k > 1000) {
-      EXPECT_GT(with[2], 1e-6);
+      EXPECT_GT(with[target_level], 1e-6);
     }
     stack.insert(ids.posture, stack.find_level("posture"));
     stack.advance(context);

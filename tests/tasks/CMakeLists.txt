@@ -4,7 +4,8 @@ add_executable(test_tasks_rows
   test_so3.cpp
   test_objective_rows.cpp
   test_manipulability.cpp
-  test_constraint_rows.cpp)
+  test_constraint_rows.cpp
+  test_viability.cpp)
 target_link_libraries(test_tasks_rows PRIVATE ahqp::tasks GTest::gtest_main)
 gtest_discover_tests(test_tasks_rows)
 

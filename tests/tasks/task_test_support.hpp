@@ -68,6 +68,8 @@ inline robot::JointLimits panda_limits() {
   limits.tau_max.resize(7);
   limits.tau_max << 87, 87, 87, 87, 12, 12, 12;
   limits.dtau_max = Eigen::VectorXd::Constant(7, 1000.0);
+  limits.tool_linear_velocity_max = 1.7;  // table 3
+  limits.tool_angular_velocity_max = 2.5;
   return limits;
 }
 

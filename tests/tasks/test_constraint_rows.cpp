@@ -76,11 +76,14 @@ TEST(VelocityInterval, IntersectionInPriorityNeverEmpties) {
   EXPECT_EQ(below.hi, 0.0);
 }
 
-TEST(JointLimitsConstraint, BoundsAreTheIntersectionOfFourteenToEighteenAndJerk) {
+TEST(JointLimitsConstraint, WithoutJerkBoundsAreTheIntersectionOfFourteenToEighteen) {
+  // With the jerk bound on, the braking bound is the viability bound (test_viability.cpp).
   std::mt19937 rng(31);
   const robot::JointLimits limits = testing::panda_limits();
   const VariableLayout layout{Layout::kAugmented, 7, 6};
-  const JointLimitsConstraint constraint;
+  JointLimitsSettings settings;
+  settings.jerk = false;
+  const JointLimitsConstraint constraint(settings);
   for (int k = 0; k < 200; ++k) {
     TickContext context = random_context(rng, layout, limits);
     RowBuffers rows(constraint, layout);
@@ -96,11 +99,9 @@ TEST(JointLimitsConstraint, BoundsAreTheIntersectionOfFourteenToEighteenAndJerk)
       const double up = limits.q_max(i) - q, down = q - limits.q_min(i);
       hi = std::min(hi, -a_b * dt + std::sqrt(a_b * a_b * dt * dt + 2 * a_b * up));
       lo = std::max(lo, a_b * dt - std::sqrt(a_b * a_b * dt * dt + 2 * a_b * down));
-      // (17), (18), and the jerk bound on the change of (18).
-      const double pieces[3][2] = {{-limits.dq_max(i), limits.dq_max(i)},
-                                   {v - limits.ddq_max(i) * dt, v + limits.ddq_max(i) * dt},
-                                   {v + (context.ddq_d_prev(i) - limits.dddq_max(i) * dt) * dt,
-                                    v + (context.ddq_d_prev(i) + limits.dddq_max(i) * dt) * dt}};
+      // (17), (18).
+      const double pieces[2][2] = {{-limits.dq_max(i), limits.dq_max(i)},
+                                   {v - limits.ddq_max(i) * dt, v + limits.ddq_max(i) * dt}};
       bool all_compatible = true;
       for (const auto& piece : pieces) {
         lo = std::max(lo, piece[0]);
@@ -118,7 +119,8 @@ TEST(JointLimitsConstraint, BoundsAreTheIntersectionOfFourteenToEighteenAndJerk)
 
 // Drives one joint toward `desired` velocities (a bang-bang square wave far beyond every limit)
 // with q̇ clamped into the written bound each tick, and reports the largest relative excess of
-// position, velocity and acceleration over their limits (0 when none is exceeded).
+// position, velocity, acceleration and (when the settings bound it) jerk over their limits (0 when
+// none is exceeded).
 double drive_joint_into_limits(const JointLimitsSettings& settings, int joint, double amplitude,
                                double period_s, double* highest = nullptr) {
   const robot::JointLimits limits = testing::panda_limits();
@@ -141,6 +143,10 @@ double drive_joint_into_limits(const JointLimitsSettings& settings, int joint, d
                        (limits.q_min(joint) - q) / std::abs(limits.q_min(joint)),
                        std::abs(dq) / limits.dq_max(joint) - 1.0,
                        std::abs(ddq) / limits.ddq_max(joint) - 1.0});
+    if (settings.jerk) {
+      const double dddq = (ddq - context.ddq_d_prev(joint)) / context.dt;
+      excess = std::max(excess, std::abs(dddq) / limits.dddq_max(joint) - 1.0);
+    }
     context.ddq_d_prev(joint) = ddq;
     context.dq_d_prev(joint) = dq;
     context.q_d_prev(joint) = q;
@@ -200,8 +206,12 @@ TEST(CartesianLimitsConstraint, BoundsAreFifteenAndSixteenOnTheReference) {
     for (int r = 0; r < 6; ++r) {
       EXPECT_EQ(rows.index(r), 7 + r);
       const double dt = context.dt, v = context.xdot_d_prev(r);
-      double lo = std::max(-box.xdot_max(r), v - box.xddot_max(r) * dt);
-      double hi = std::min(box.xdot_max(r), v + box.xddot_max(r) * dt);
+      // The tool's norm limit (1.7 m/s, 2.5 rad/s here) per component: / √3.
+      const double norm =
+          r < 3 ? limits.tool_linear_velocity_max : limits.tool_angular_velocity_max;
+      const double v_max = std::min(box.xdot_max(r), norm / std::sqrt(3.0));
+      double lo = std::max(-v_max, v - box.xddot_max(r) * dt);
+      double hi = std::min(v_max, v + box.xddot_max(r) * dt);
       if (r < 3) {
         const double p = context.X_Wd_prev.translation()(r);
         const double a_b = 0.5 * box.xddot_max(r);
@@ -221,6 +231,17 @@ TEST(CartesianLimitsConstraint, BoundsAreFifteenAndSixteenOnTheReference) {
     }
   }
   EXPECT_EQ(constraint.row_counts({Layout::kClassical, 7, 6}).bounds, 0);
+  // Every ẋ_d inside the velocity rows keeps the norms: the worst is a corner of the box.
+  TickContext at_rest(layout);
+  at_rest.limits = &limits;
+  CartesianLimits velocity_only = box;
+  velocity_only.position = velocity_only.acceleration = false;
+  const CartesianLimitsConstraint velocity_rows(velocity_only);
+  RowBuffers rows(velocity_rows, layout);
+  rows.write(velocity_rows, at_rest);
+  EXPECT_NEAR(rows.bound_upper.head<3>().norm(), limits.tool_linear_velocity_max, 1e-12);
+  EXPECT_NEAR(rows.bound_upper.tail<3>().norm(), limits.tool_angular_velocity_max, 1e-12);
+  EXPECT_NEAR(rows.bound_lower.tail<3>().norm(), limits.tool_angular_velocity_max, 1e-12);
   EXPECT_EQ(constraint.row_counts({Layout::kAugmented, 7, 3}).bounds, 3);
 }
 

@@ -79,6 +79,9 @@ struct ControllerData {
 
   // Internal (the last finite measurement and safe reference).
   Eigen::VectorXd q_valid, dq_valid, q_d_safe, tau_prev, chi_other;
+  /// The safe state's braking reference: q̇_d, q̈_d of the last completed tick at the latch, then
+  /// of each braking tick (with q_d_safe), until both are 0.
+  Eigen::VectorXd dq_d_safe, ddq_d_safe;
 };
 
 /// The controller. Only the constructor and reset() allocate; tick() never allocates, throws,

@@ -25,7 +25,7 @@ struct DefaultStackOptions {
   tasks::JointLimitsSettings joint_limits;
   tasks::CartesianLimits cartesian_limits = default_cartesian_limits();
   bool torque_limits = true;
-  double torque_scale = 1.0;  ///< fraction of τ_max the hard level allows through (19)
+  double torque_scale = 1.0;  ///< fraction of τ_max the torque level allows through (19)
 };
 
 /// Task ids in the stack made by make_default_stack (-1: not in this layout).
@@ -34,10 +34,12 @@ struct DefaultStackIds {
   int clik = -1, target = -1, yield = -1, posture = -1, regularisation = -1;
 };
 
-/// Levels "hard" (joint limits with braking and jerk, x_d box/velocity/acceleration, torque via
-/// (19)), "clik" (10), "target" (12; the yield task waits there, inactive, for the free
-/// behaviour), "posture" (13, q_ref = the model's home), "regularisation" (11, ρ χ = 0). The target
-/// starts at the tool pose of the model's home configuration. Allocates (setup).
+/// Levels "hard" (joint limits with the jerk-limited braking bound, x_d box/velocity/acceleration),
+/// "torque" ((19); only with `torque_limits`: below the kinematic limits so that they are never
+/// traded against it, docs/notation.md), "clik" (10), "target" (12; the yield task waits there,
+/// inactive, for the free behaviour), "posture" (13, q_ref = the model's home), "regularisation"
+/// (11, ρ χ = 0). The target starts at the tool pose of the model's home configuration. Allocates
+/// (setup).
 Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptions& options = {},
                          DefaultStackIds* ids = nullptr);
 

@@ -31,8 +31,8 @@ inline constexpr const char* kTargetTaskName = "target";
 inline constexpr const char* kYieldTaskName = "yield";
 inline constexpr const char* kUserPlanesName = "user_planes";
 
-/// Levels, highest first: "hard" (joint limits with braking distance, the box with ẋ_d and ẍ_d
-/// limits, torque limits (19)), "user" (kUserPlanesName: two half-spaces x ≥ a and x ≤ b,
+/// Levels, highest first: "hard" (joint limits with the jerk-limited braking bound, the box with
+/// ẋ_d and ẍ_d limits), "torque" (torque limits (19)), "user" (kUserPlanesName: two half-spaces x ≥ a and x ≤ b,
 /// inactive), "clik" (10), "target" (12) with the yield task (inactive), "posture" (13) towards
 /// `q_ref`, "regularisation" (11). The target starts at X_Wt.
 controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::VectorXd& q_ref,

@@ -9,7 +9,10 @@ namespace ahqp::tasks {
 struct CartesianLimits {
   Eigen::Vector3d p_min = Eigen::Vector3d::Constant(-1e300);  ///< m, box on x_d's position in W
   Eigen::Vector3d p_max = Eigen::Vector3d::Constant(1e300);
-  /// |ẋ_d| per component (linear m/s, angular rad/s); the Panda's 1.7 m/s and 2.5 rad/s.
+  /// |ẋ_d| per component (linear m/s, angular rad/s); the Panda's 1.7 m/s and 2.5 rad/s. The rows
+  /// also bound each component by the robot's tool speed limit (JointLimits::tool_*_max, a bound
+  /// on the norm of the linear and of the angular part) divided by √3, so that the norm of every
+  /// ẋ_d the rows allow stays within it (‖v‖₂ ≤ √3 ‖v‖∞).
   Vector6d xdot_max = (Vector6d() << 1.7, 1.7, 1.7, 2.5, 2.5, 2.5).finished();
   /// |ẍ_d| per component (m/s², rad/s²); the Panda's 13 m/s² and 25 rad/s².
   Vector6d xddot_max = (Vector6d() << 13.0, 13.0, 13.0, 25.0, 25.0, 25.0).finished();
@@ -21,7 +24,8 @@ struct CartesianLimits {
 };
 
 /// m bound rows on ẋ_d, built per component like JointLimitsConstraint: box+braking (x_d(t−Δt)),
-/// velocity, acceleration (ẋ_d(t−Δt)) in that priority. 0 rows in the classical layout.
+/// velocity (xdot_max and the tool's norm limit / √3), acceleration (ẋ_d(t−Δt)) in that priority. 0
+/// rows in the classical layout.
 class CartesianLimitsConstraint final : public Task {
  public:
   explicit CartesianLimitsConstraint(const CartesianLimits& limits = {},

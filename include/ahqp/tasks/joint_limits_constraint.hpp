@@ -14,12 +14,17 @@ struct JointLimitsSettings {
   /// The braking bound assumes this fraction of q̈_max (the rest is slack for the discrete time
   /// and the jerk limit, so the bounds of consecutive ticks stay compatible).
   double braking_fraction = 0.5;
+  /// With the jerk bound on, the braking bound is the viability bound of velocity_interval.hpp:
+  /// the stop ramps its deceleration at this fraction of q⃛_max (the rest is slack for the
+  /// discrete time), so the bound is reachable with bounded jerk.
+  double braking_jerk_fraction = 0.5;
   /// Every velocity, acceleration and jerk limit is multiplied by this (≤ 1 keeps a margin).
   double scale = 1.0;
 };
 
 /// n bound rows lower_i ≤ q̇_i ≤ upper_i. Per joint, the interval is built in priority order
-/// (velocity_interval.hpp): position+braking (q_d(t−Δt)), velocity, acceleration (χ(t−Δt)), jerk
+/// (velocity_interval.hpp): position+braking (q_d(t−Δt); with the jerk bound on, the jerk-limited
+/// viability bound, reading q̇_d(t−Δt) and q̈_d(t−Δt) too), velocity, acceleration (χ(t−Δt)), jerk
 /// (the previous reference acceleration); a lower-priority piece that would empty the interval is
 /// violated as little as possible instead, so the hard level is always feasible on its own.
 class JointLimitsConstraint final : public Task {

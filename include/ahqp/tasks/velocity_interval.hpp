@@ -23,6 +23,26 @@ double braking_velocity(double distance, double decel, double dt);
 VelocityInterval position_interval(double position, double min, double max, double decel,
                                    double dt);
 
+/// Distance travelled (≥ 0, toward +) by the jerk-limited stop from velocity v and acceleration a
+/// (continuous time): the acceleration ramps at −jerk to −a_p (a_p ≤ max(decel, −a)), holds, and
+/// ramps back to 0 as the velocity reaches 0. When even the fastest release of a negative a brings
+/// the velocity to 0 first, the distance up to that zero. 0 when the motion never heads toward +.
+double stopping_distance(double v, double a, double decel, double jerk);
+
+/// (16) with a braking bound that is reachable with bounded jerk (the viability bound): the v of
+/// this tick (acceleration (v − v_prev)/Δt) from which the jerk-limited stop of
+/// `stopping_distance` (deceleration `decel`, jerk `jerk`) still ends inside [min, max], searched
+/// within the one-tick jerk interval of jerk limit `jerk_max` (≥ `jerk`). When no v of that
+/// interval is viable (a state that was not viable already), falls back to position_interval().
+VelocityInterval viability_interval(double position, double min, double max, double v_prev,
+                                    double a_prev, double decel, double jerk, double jerk_max,
+                                    double dt);
+
+/// The next velocity of the time-optimal jerk-limited stop from (v_prev, a_prev): the
+/// acceleration moves by at most jerk Δt per tick, stays within ±a_max, and is released so that
+/// velocity and acceleration reach 0 together (to the discrete rounding of the last tick).
+double braking_step(double v_prev, double a_prev, double a_max, double jerk, double dt);
+
 /// (17): [−v_max, v_max].
 VelocityInterval velocity_interval(double v_max);
 
