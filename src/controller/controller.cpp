@@ -65,7 +65,8 @@ ControllerError ControllerSettings::validate(int n) {
   if (K_qp.size() != n || K_qd.size() != n) return ControllerError::kSizeMismatch;
   if (!valid_gains(K_qp, n) || !valid_gains(K_qd, n)) return ControllerError::kBadGain;
   if (!(dt > 0.0) || !std::isfinite(dt) || !(position_margin >= 0.0) || !(velocity_factor >= 1.0) ||
-      !supervisor.valid() || solver.validate() != solver::HlspError::kNone) {
+      max_bridged_ticks < 0 || !supervisor.valid() ||
+      solver.validate() != solver::HlspError::kNone) {
     return ControllerError::kBadSettings;
   }
   return ControllerError::kNone;
@@ -110,6 +111,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   data_.tau = data_.tau_unlimited = data_.tau_prev = zero;
   data_.q_valid = data_.dq_valid = data_.q_d_safe = zero;
   data_.dq_d_safe = data_.ddq_d_safe = zero;
+  data_.q_read_prev = data_.dq_read_prev = data_.q_bridged = data_.dq_bridged = zero;
   data_.chi = Eigen::VectorXd::Zero(layout.num_variables());
   data_.chi_other = data_.chi;
   reset(model.home(), zero);
@@ -181,6 +183,10 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   data_.q_valid = q;
   data_.dq_valid = dq;
   data_.q_d_safe = q;
+  data_.q_read_prev = q;
+  data_.dq_read_prev = dq;
+  data_.stale_run = 0;
+  data_.bridged_ticks = 0;
   data_.dq_d_safe.setZero();
   data_.ddq_d_safe.setZero();
   data_.status = data_.fault = TickStatus::kOk;
@@ -255,9 +261,23 @@ bool Controller::update_model(const Eigen::Ref<const Eigen::VectorXd>& q,
     data_.status = TickStatus::kMeasurementOutOfRange;
     return false;
   }
-  load_measured_state(q, dq);
-  data_.q_valid = q;
-  data_.dq_valid = dq;
+  // A repeat of the previous measurement while moving: bridge it by extrapolation.
+  const bool repeat = (q.array() == data_.q_read_prev.array()).all() &&
+                      (dq.array() == data_.dq_read_prev.array()).all() && (dq.array() != 0.0).any();
+  data_.q_read_prev = q;
+  data_.dq_read_prev = dq;
+  data_.stale_run = repeat ? data_.stale_run + 1 : 0;
+  if (repeat && data_.stale_run <= settings_.max_bridged_ticks) {
+    data_.q_bridged = data_.q_valid + data_.dq_valid * settings_.dt;
+    data_.dq_bridged = data_.dq_valid;
+    ++data_.bridged_ticks;
+  } else {
+    data_.q_bridged = q;
+    data_.dq_bridged = dq;
+  }
+  load_measured_state(data_.q_bridged, data_.dq_bridged);
+  data_.q_valid = data_.q_bridged;
+  data_.dq_valid = data_.dq_bridged;
   tasks::TickContext& c = data_.context;
   if (!stack_.layout().augmented()) {
     c.X_Wd_prev = X_Wd_classical_;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 namespace ahqp::faults {
@@ -68,6 +69,61 @@ TEST(FaultLatch, NonFiniteMeasurementLatchesOnItsTick) {
       }
     }
   }
+}
+
+TEST(FaultLatch, StaleMeasurementWhileMovingIsBridgedByExtrapolation) {
+  // 20 repeated measurements while the arm moves fast toward a target 0.35 m away: the state the
+  // controller uses (x_a, J, the impedance law) follows the plant's true state (read from the
+  // plant directly) to a few mrad, where the repeated measurement falls behind by centiradians.
+  const robot::RobotModel model = robot::RobotModel::load(kSource + "/models/panda/panda.xml");
+  sim::PlantSettings settings;
+  settings.scene_file = kSource + "/models/scenes/panda_table.xml";
+  settings.arm_joints = model.joint_names();
+  sim::MujocoPlant plant(settings);
+  const int n = model.num_joints();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  robot::RobotData data(model);
+  robot::update(model, data, model.home(), zero);
+  const Eigen::Isometry3d X_W0 = robot::frame_pose(model, data, model.tool_frame());
+  controller::Controller controller(model, make_soak_stack(model, model.home(), X_W0));
+  FaultSchedule schedule(1, n);
+  FaultEvent event;
+  event.kind = FaultKind::kStale;
+  event.start_tick = 400;
+  event.duration_ticks = kMaxStaleTicks;
+  ASSERT_EQ(schedule.add(event), FaultScheduleError::kNone);
+  FaultyRobot robot(plant, schedule);
+  plant.reset(model.home(), zero);
+  robot::RobotState state, truth;
+  state.resize(n);
+  truth.resize(n);
+  robot.read_state(state);
+  controller.reset(state.q, state.dq);
+  Eigen::Isometry3d X_Wt = X_W0;
+  X_Wt.translation() += Eigen::Vector3d(0.2, 0.25, -0.15);
+  auto& target = static_cast<tasks::TargetTask&>(
+      controller.stack().task(controller.stack().find_task(kTargetTaskName)));
+  target.reset_target(X_W0);
+  target.set_target(X_Wt);
+  double used_error = 0.0, read_error = 0.0, speed = 0.0;
+  for (long k = 0; k < 700; ++k) {
+    if (k > 0) robot.read_state(state);
+    plant.read_state(truth);
+    ASSERT_FALSE(controller::is_fault(controller.tick(state.q, state.dq))) << "tick " << k;
+    if (k >= 400 && k < 400 + kMaxStaleTicks) {
+      used_error =
+          std::max(used_error, (controller.data().context.q - truth.q).cwiseAbs().maxCoeff());
+      read_error = std::max(read_error, (state.q - truth.q).cwiseAbs().maxCoeff());
+      speed = std::max(speed, truth.dq.cwiseAbs().maxCoeff());
+    }
+    robot.write_torque(state.t, controller.data().tau);
+  }
+  EXPECT_EQ(controller.data().bridged_ticks, kMaxStaleTicks);  // each repeat of tick 399's state
+  std::printf("stale window: speed %.3f rad/s, repeat behind by %.4f rad, used state by %.5f rad\n",
+              speed, read_error, used_error);
+  EXPECT_GT(speed, 0.5);        // moving (not vacuous)
+  EXPECT_GT(read_error, 0.01);  // the repeat falls behind
+  EXPECT_LT(used_error, 0.003);
 }
 
 }  // namespace

@@ -34,6 +34,10 @@ struct ControllerSettings {
   /// A measured |q̇_i| above this multiple of q̇_max,i is out of range.
   double velocity_factor = 2.0;
   bool limit_torque = true;  ///< saturate τ to τ_max and its change to τ̇_max (counting both)
+  /// A measurement that repeats the previous one bit for bit while the arm moves (|q̇| > 0) is
+  /// stale (a moving joint's encoder never repeats): up to this many consecutive ticks are bridged
+  /// by extrapolating the last fresh measurement, q ← q + q̇ Δt; later repeats are used as read.
+  int max_bridged_ticks = 20;
   SupervisorSettings supervisor;
   solver::HlspSettings solver;
 
@@ -67,7 +71,8 @@ struct ControllerData {
   long rate_limited_ticks = 0;
   long active_inequality_ticks = 0;  ///< ticks with active_hard_rows > 0
   long safe_state_entries = 0;
-  double t = 0.0;  ///< time since reset (s)
+  long bridged_ticks = 0;  ///< stale measurements replaced by the extrapolation
+  double t = 0.0;          ///< time since reset (s)
 
   // Solver report of this tick.
   solver::HlspStatus solver_status = solver::HlspStatus::kOptimal;
@@ -82,6 +87,9 @@ struct ControllerData {
   /// The safe state's braking reference: q̇_d, q̈_d of the last completed tick at the latch, then
   /// of each braking tick (with q_d_safe), until both are 0.
   Eigen::VectorXd dq_d_safe, ddq_d_safe;
+  /// The previous raw measurement (to recognise a repeat), and the state used in its place.
+  Eigen::VectorXd q_read_prev, dq_read_prev, q_bridged, dq_bridged;
+  int stale_run = 0;  ///< consecutive repeats so far
 };
 
 /// The controller. Only the constructor and reset() allocate; tick() never allocates, throws,
