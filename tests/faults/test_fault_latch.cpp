@@ -16,18 +16,33 @@ namespace {
 
 const std::string kSource = AHQP_SOURCE_DIR;
 
+// The shipped Panda, its MuJoCo plant on the table and the soak's controller, at home.
+struct Rig {
+  static sim::PlantSettings plant_settings(const robot::RobotModel& model) {
+    sim::PlantSettings settings;
+    settings.scene_file = kSource + "/models/scenes/panda_table.xml";
+    settings.arm_joints = model.joint_names();
+    return settings;
+  }
+  static Eigen::Isometry3d home_tool(const robot::RobotModel& model) {
+    robot::RobotData data(model);
+    robot::update(model, data, model.home(), Eigen::VectorXd::Zero(model.num_joints()));
+    return robot::frame_pose(model, data, model.tool_frame());
+  }
+  robot::RobotModel model = robot::RobotModel::load(kSource + "/models/panda/panda.xml");
+  sim::MujocoPlant plant{plant_settings(model)};
+  Eigen::Isometry3d X_W0 = home_tool(model);
+  controller::Controller controller{model, make_soak_stack(model, model.home(), X_W0)};
+};
+
 TEST(FaultLatch, NonFiniteMeasurementLatchesOnItsTick) {
-  const robot::RobotModel model = robot::RobotModel::load(kSource + "/models/panda/panda.xml");
-  sim::PlantSettings settings;
-  settings.scene_file = kSource + "/models/scenes/panda_table.xml";
-  settings.arm_joints = model.joint_names();
-  sim::MujocoPlant plant(settings);
+  Rig rig;
+  const robot::RobotModel& model = rig.model;
+  sim::MujocoPlant& plant = rig.plant;
+  controller::Controller& controller = rig.controller;
+  const Eigen::Isometry3d X_W0 = rig.X_W0;
   const int n = model.num_joints();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-  robot::RobotData data(model);
-  robot::update(model, data, model.home(), zero);
-  const Eigen::Isometry3d X_W0 = robot::frame_pose(model, data, model.tool_frame());
-  controller::Controller controller(model, make_soak_stack(model, model.home(), X_W0));
 
   for (const FaultKind kind : {FaultKind::kNaN, FaultKind::kInf}) {
     for (const MeasuredChannel channel : {MeasuredChannel::kPosition, MeasuredChannel::kVelocity}) {
@@ -75,17 +90,13 @@ TEST(FaultLatch, StaleMeasurementWhileMovingIsBridgedByExtrapolation) {
   // 20 repeated measurements while the arm moves fast toward a target 0.35 m away: the state the
   // controller uses (x_a, J, the impedance law) follows the plant's true state (read from the
   // plant directly) to a few mrad, where the repeated measurement falls behind by centiradians.
-  const robot::RobotModel model = robot::RobotModel::load(kSource + "/models/panda/panda.xml");
-  sim::PlantSettings settings;
-  settings.scene_file = kSource + "/models/scenes/panda_table.xml";
-  settings.arm_joints = model.joint_names();
-  sim::MujocoPlant plant(settings);
+  Rig rig;
+  const robot::RobotModel& model = rig.model;
+  sim::MujocoPlant& plant = rig.plant;
+  controller::Controller& controller = rig.controller;
+  const Eigen::Isometry3d X_W0 = rig.X_W0;
   const int n = model.num_joints();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-  robot::RobotData data(model);
-  robot::update(model, data, model.home(), zero);
-  const Eigen::Isometry3d X_W0 = robot::frame_pose(model, data, model.tool_frame());
-  controller::Controller controller(model, make_soak_stack(model, model.home(), X_W0));
   FaultSchedule schedule(1, n);
   FaultEvent event;
   event.kind = FaultKind::kStale;
