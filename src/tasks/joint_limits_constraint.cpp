@@ -15,11 +15,11 @@ void JointLimitsConstraint::write(const TickContext& context, TaskRows& rows) co
   for (int i = 0; i < context.layout.n; ++i) {
     VelocityInterval interval;
     const double decel = settings_.braking_fraction * s * limits.ddq_max(i);
+    const double braking_jerk = settings_.braking_jerk_fraction * s * limits.dddq_max(i);
     if (settings_.position && settings_.jerk) {
       interval = viability_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i),
                                     context.dq_d_prev(i), context.ddq_d_prev(i), decel,
-                                    settings_.braking_jerk_fraction * s * limits.dddq_max(i),
-                                    s * limits.dddq_max(i), dt);
+                                    braking_jerk, s * limits.dddq_max(i), dt);
     } else if (settings_.position) {
       interval =
           position_interval(context.q_d_prev(i), limits.q_min(i), limits.q_max(i), decel, dt);
@@ -40,6 +40,16 @@ void JointLimitsConstraint::write(const TickContext& context, TaskRows& rows) co
       interval = intersect_in_priority(
           interval,
           jerk_interval(context.dq_d_prev(i), context.ddq_d_prev(i), s * limits.dddq_max(i), dt));
+    }
+    if (settings_.tracking_error_max > 0.0) {
+      // In coordinates relative to the measured arm: q_d − q within ±e, approached with the
+      // braking bound at q̈ of the relative motion (the arm's own acceleration is not known).
+      const double e = settings_.tracking_error_max;
+      VelocityInterval tracking =
+          position_interval(context.q_d_prev(i) - context.q(i), -e, e, decel, dt);
+      tracking.lo += context.dq(i);
+      tracking.hi += context.dq(i);
+      interval = intersect_in_priority(interval, tracking);
     }
     rows.bound_index(i) = i;
     rows.bound_coefficient(i) = 1.0;

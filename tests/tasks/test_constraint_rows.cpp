@@ -83,6 +83,8 @@ TEST(JointLimitsConstraint, WithoutJerkBoundsAreTheIntersectionOfFourteenToEight
   const VariableLayout layout{Layout::kAugmented, 7, 6};
   JointLimitsSettings settings;
   settings.jerk = false;
+  settings.scale = 1.0;               // the published limits exactly
+  settings.tracking_error_max = 0.0;  // the robot's limits only (the tracking window: below)
   const JointLimitsConstraint constraint(settings);
   for (int k = 0; k < 200; ++k) {
     TickContext context = random_context(rng, layout, limits);
@@ -115,6 +117,13 @@ TEST(JointLimitsConstraint, WithoutJerkBoundsAreTheIntersectionOfFourteenToEight
       }
     }
   }
+}
+
+// The robot's limits alone: no measured arm in these loops, so no tracking window.
+JointLimitsSettings limits_only() {
+  JointLimitsSettings settings;
+  settings.tracking_error_max = 0.0;
+  return settings;
 }
 
 // Drives one joint toward `desired` velocities (a bang-bang square wave far beyond every limit)
@@ -159,7 +168,7 @@ TEST(JointLimitsConstraint, TenSecondsIntoEveryJointsLimitsNeverExceedsOne) {
   for (int joint = 0; joint < 7; ++joint) {
     for (double period : {1.0, 4.0, 9.0}) {
       double highest = -1e9;
-      EXPECT_LE(drive_joint_into_limits({}, joint, 50.0, period, &highest), 1e-9)
+      EXPECT_LE(drive_joint_into_limits(limits_only(), joint, 50.0, period, &highest), 1e-9)
           << "joint " << joint << " period " << period;
       // The drive is not vacuous: with the long periods the joint comes to rest at its limit.
       if (period > 5.0) {
@@ -170,7 +179,7 @@ TEST(JointLimitsConstraint, TenSecondsIntoEveryJointsLimitsNeverExceedsOne) {
 }
 
 TEST(JointLimitsConstraint, WithoutAccelerationAndJerkPositionAndVelocityStillHold) {
-  JointLimitsSettings settings;
+  JointLimitsSettings settings = limits_only();
   settings.acceleration = false;
   settings.jerk = false;
   const robot::JointLimits limits = testing::panda_limits();
@@ -189,6 +198,37 @@ TEST(JointLimitsConstraint, WithoutAccelerationAndJerkPositionAndVelocityStillHo
       EXPECT_LE(dq, limits.dq_max(i));
     }
   }
+}
+
+TEST(JointLimitsConstraint, ReferenceStaysWithinTheTrackingWindowOfABlockedArm) {
+  // The measured arm is blocked in mid-range; the reference is driven away at 50 rad/s demands,
+  // back and forth: q_d − q stays within the window (0.2 rad, plus what the jerk-limited turn
+  // takes: less than 2 ticks at full speed), and no limit of the robot is exceeded.
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context(layout);
+  context.limits = &limits;
+  context.q = 0.5 * (limits.q_min + limits.q_max);
+  context.q_d_prev = context.q;
+  const JointLimitsConstraint constraint;  // the defaults: window 0.2 rad
+  RowBuffers rows(constraint, layout);
+  double widest = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    rows.write(constraint, context);
+    const double desired = (k / 1000) % 2 == 0 ? 50.0 : -50.0;
+    for (int i = 0; i < 7; ++i) {
+      const double dq = std::clamp(desired, rows.bound_lower(i), rows.bound_upper(i));
+      const double ddq = (dq - context.dq_d_prev(i)) / context.dt;
+      EXPECT_LE(std::abs(ddq), limits.ddq_max(i));
+      EXPECT_LE(std::abs(ddq - context.ddq_d_prev(i)) / context.dt, limits.dddq_max(i) * 1.000001);
+      context.ddq_d_prev(i) = ddq;
+      context.dq_d_prev(i) = dq;
+      context.q_d_prev(i) += dq * context.dt;
+      widest = std::max(widest, std::abs(context.q_d_prev(i) - context.q(i)));
+    }
+  }
+  EXPECT_GT(widest, 0.199);  // the window is reached
+  EXPECT_LT(widest, 0.2 + 2 * 2.61e-3);
 }
 
 TEST(CartesianLimitsConstraint, BoundsAreFifteenAndSixteenOnTheReference) {

@@ -80,7 +80,9 @@ TEST(Viability, AnyVelocityTheJointBoundsAllowKeepsEveryLimit) {
   // joint from rest in mid-range: position, velocity, acceleration and jerk are never exceeded.
   const robot::JointLimits limits = testing::panda_limits();
   const VariableLayout layout{Layout::kAugmented, 7, 6};
-  const JointLimitsConstraint constraint;
+  JointLimitsSettings settings;
+  settings.tracking_error_max = 0.0;  // no measured arm here: the robot's limits only
+  const JointLimitsConstraint constraint(settings);
   RowBuffers rows(constraint, layout);
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

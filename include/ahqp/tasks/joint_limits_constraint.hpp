@@ -18,8 +18,16 @@ struct JointLimitsSettings {
   /// the stop ramps its deceleration at this fraction of q⃛_max (the rest is slack for the
   /// discrete time), so the bound is reachable with bounded jerk.
   double braking_jerk_fraction = 0.5;
-  /// Every velocity, acceleration and jerk limit is multiplied by this (≤ 1 keeps a margin).
-  double scale = 1.0;
+  /// Every velocity, acceleration and jerk limit is multiplied by this (≤ 1 keeps a margin). The
+  /// default keeps 1 ppm: the solver meets a bound row to about 1e-11 absolute, which on a limit
+  /// of 20 rad/s² would read as 1e-9 of the limit in the limit checker.
+  double scale = 1.0 - 1e-6;
+  /// Lowest-priority piece: q_d stays within this distance (rad) of the measured q (the window
+  /// approached with a braking bound on the velocity relative to the measured q̇), so that the
+  /// reference cannot run away from an arm that does not follow it (saturated torque, a wall: the
+  /// torque K_qp (q_d − q) stays bounded). 0 turns it off. It reads the measured q and q̇, unlike
+  /// the other pieces.
+  double tracking_error_max = 0.2;
 };
 
 /// n bound rows lower_i ≤ q̇_i ≤ upper_i. Per joint, the interval is built in priority order
