@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ahqp::faults {
 namespace {
@@ -37,6 +39,11 @@ struct WallRun {
   double late_velocity_max = 0.0;  ///< m/s, max tool speed in [t_c + 2 s, t_c + 3 s]
   /// m/s, the same over the ticks of that window spent in the free behaviour (the check)
   double late_free_velocity_max = 0.0;
+  long late_free_ticks = 0;  ///< ticks of that window in the free behaviour
+  /// s, the last tick in the free behaviour, and the max tool speed over the free ticks of its
+  /// last 0.5 s (from 1 s after contact on): the check when the window has no free tick.
+  double free_end = -1.0;
+  double free_end_velocity_max = 0.0;
   double max_e_q = 0.0;     ///< rad, the largest joint error after the contact
   double peak_force = 0.0;  ///< N, largest normal force from the wall
   double late_force = 0.0;  ///< N, wall force at the end
@@ -71,6 +78,7 @@ WallRun run_against_wall(double stiffness) {
   target.set_target(X_Wt);
 
   WallRun run;
+  std::vector<std::pair<double, double>> free_speeds;  // (t, tool speed) in the free behaviour
   const double dt = plant.period();
   for (int k = 0; k < 8000; ++k) {
     const double t = k * dt;
@@ -89,12 +97,22 @@ WallRun run_against_wall(double stiffness) {
       run.late_velocity_max = std::max(run.late_velocity_max, speed);
       if (controller.data().behaviour == controller::Behaviour::kFree) {
         run.late_free_velocity_max = std::max(run.late_free_velocity_max, speed);
+        ++run.late_free_ticks;
       }
+    }
+    if (run.contact_time >= 0.0 && controller.data().behaviour == controller::Behaviour::kFree) {
+      free_speeds.emplace_back(t, plant.point_velocity(tcp).norm());
+      run.free_end = t;
     }
     run.late_force = force;
     if (run.contact_time >= 0.0 && t >= run.contact_time + 3.0) break;
   }
   run.safe_state = controller.data().safe_state;
+  for (const auto& [t, speed] : free_speeds) {
+    if (t >= std::max(run.contact_time + 1.0, run.free_end - 0.5)) {
+      run.free_end_velocity_max = std::max(run.free_end_velocity_max, speed);
+    }
+  }
   return run;
 }
 
@@ -105,19 +123,29 @@ WallRun run_against_wall(double stiffness) {
 TEST(StiffWall, SwitchesFreeAndComesToRestFromOneHundredToOneHundredThousandNewtonPerMetre) {
   for (const double stiffness : {1e2, 1e3, 1e4, 1e5}) {
     const WallRun run = run_against_wall(stiffness);
-    char figures[240];
+    char figures[400];
     std::snprintf(figures, sizeof figures,
                   "contact %.3f s, peak %.1f N, final %.2f N, max e_q %.3f rad, free %d, speed "
-                  "2-3 s after contact: %.4f mm/s (free behaviour only: %.4f mm/s)",
+                  "2-3 s after contact: %.4f mm/s (free behaviour only: %.4f mm/s over %ld "
+                  "ticks); free until %.3f s after contact, speed over its last 0.5 s %.4f mm/s",
                   run.contact_time, run.peak_force, run.late_force, run.max_e_q,
                   run.switched_free ? 1 : 0, run.late_velocity_max * 1e3,
-                  run.late_free_velocity_max * 1e3);
+                  run.late_free_velocity_max * 1e3, run.late_free_ticks,
+                  run.free_end - run.contact_time, run.free_end_velocity_max * 1e3);
     RecordProperty("k_" + std::to_string(static_cast<long>(stiffness)), figures);
     ASSERT_GE(run.contact_time, 0.0) << "the tool never reached the wall (k = " << stiffness << ")";
     EXPECT_FALSE(run.safe_state) << "k = " << stiffness << " N/m: " << figures;
     EXPECT_TRUE(run.switched_free) << "k = " << stiffness << " N/m: " << figures;
     if (stiffness >= 1e5) {
-      EXPECT_LT(run.late_free_velocity_max, 1e-3) << "k = " << stiffness << " N/m: " << figures;
+      // In the free behaviour 2-3 s after contact; when the supervisor has returned to the
+      // constrained behaviour before 2 s, over the free behaviour's last 0.5 s instead (it must
+      // have lasted past 1 s after contact, so that this is not the contact's own transient).
+      if (run.late_free_ticks > 0) {
+        EXPECT_LT(run.late_free_velocity_max, 1e-3) << "k = " << stiffness << " N/m: " << figures;
+      } else {
+        EXPECT_GT(run.free_end, run.contact_time + 1.0) << figures;
+        EXPECT_LT(run.free_end_velocity_max, 1e-3) << "k = " << stiffness << " N/m: " << figures;
+      }
     }
   }
 }
