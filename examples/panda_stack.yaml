@@ -14,7 +14,7 @@ supervisor:
   dwell_on: 0.25
   dwell_off: 0.4
 tasks:
-  - {name: joint_limits, type: joint_limits, position: true, velocity: true, acceleration: true, jerk: true}
+  - {name: joint_limits, type: joint_limits, position: true, velocity: true, acceleration: true, jerk: true, tracking_error_max: 0.2}
   - {name: cartesian_limits, type: cartesian_limits, p_min: [0.1, -0.6, 0.05], p_max: [0.85, 0.6, 1.0]}
   - {name: torque_limits, type: torque_limits, scale: 1.0}
   - {name: clik, type: clik, K_p: [10, 10, 10, 10, 10, 10]}
@@ -23,7 +23,8 @@ tasks:
   - {name: posture, type: posture, gain: 2.0}
   - {name: regularisation, type: regularisation, rho: 0.01, part: both, mode: magnitude}
 levels:
-  - {name: hard, tasks: [joint_limits, cartesian_limits, torque_limits]}
+  - {name: hard, tasks: [joint_limits, cartesian_limits]}
+  - {name: torque, tasks: [torque_limits]}
   - {name: clik, tasks: [clik]}
   - {name: target, tasks: [target, yield]}
   - {name: posture, tasks: [posture]}

@@ -204,7 +204,8 @@ std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
     return std::make_shared<tasks::RegularisationTask>(get("rho", 1e-2, 0.0), part, mode, name);
   }
   if (type == "joint_limits") {
-    common({"position", "velocity", "acceleration", "jerk", "braking_fraction", "scale"});
+    common({"position", "velocity", "acceleration", "jerk", "braking_fraction",
+            "braking_jerk_fraction", "scale", "tracking_error_max"});
     tasks::JointLimitsSettings s;
     if (node["position"]) s.position = r.boolean(node["position"], field + ".position");
     if (node["velocity"]) s.velocity = r.boolean(node["velocity"], field + ".velocity");
@@ -212,7 +213,9 @@ std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
       s.acceleration = r.boolean(node["acceleration"], field + ".acceleration");
     if (node["jerk"]) s.jerk = r.boolean(node["jerk"], field + ".jerk");
     s.braking_fraction = get("braking_fraction", s.braking_fraction, 0.0);
+    s.braking_jerk_fraction = get("braking_jerk_fraction", s.braking_jerk_fraction, 0.0);
     s.scale = get("scale", s.scale, 0.0);
+    s.tracking_error_max = get("tracking_error_max", s.tracking_error_max, 0.0);
     return std::make_shared<tasks::JointLimitsConstraint>(s, name);
   }
   if (type == "cartesian_limits") {

@@ -4,6 +4,7 @@
 
 #include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/io/controller_config.hpp>
+#include <ahqp/tasks/joint_limits_constraint.hpp>
 
 #include <gtest/gtest.h>
 
@@ -27,8 +28,9 @@ TEST(ControllerConfig, ShippedExampleBuildsTheDefaultStackAndRuns) {
   ControllerConfig config =
       load_controller_config(std::string(AHQP_SOURCE_DIR) + "/examples/panda_stack.yaml", panda());
   ASSERT_TRUE(config.stack);
-  EXPECT_EQ(config.stack->num_levels(), 5);
-  EXPECT_EQ(config.stack->level_name(2), "target");
+  EXPECT_EQ(config.stack->num_levels(), 6);
+  EXPECT_EQ(config.stack->level_name(1), "torque");
+  EXPECT_EQ(config.stack->level_name(3), "target");
   const int yield = config.stack->find_task("yield");
   ASSERT_GE(yield, 0);
   EXPECT_FALSE(config.stack->placement(yield).active);
@@ -64,6 +66,23 @@ TEST(ControllerConfig, NoTasksGivesTheDefaultStack) {
   const ControllerConfig config = parse_controller_config("layout: classical\n", "s.yaml", panda());
   EXPECT_FALSE(config.stack->layout().augmented());
   EXPECT_GE(config.stack->find_task("clik"), 0);
+}
+
+TEST(ControllerConfig, JointLimitKeysReachTheConstraint) {
+  const ControllerConfig config = parse_controller_config(
+      "tasks:\n  - {name: j, type: joint_limits, braking_jerk_fraction: 0.3, scale: 0.9, "
+      "tracking_error_max: 0.05}\nlevels:\n  - {name: hard, tasks: [j]}\n",
+      "s.yaml", panda());
+  const auto& limits = dynamic_cast<const tasks::JointLimitsConstraint&>(
+      config.stack->task(config.stack->find_task("j")));
+  EXPECT_EQ(limits.settings().braking_jerk_fraction, 0.3);
+  EXPECT_EQ(limits.settings().scale, 0.9);
+  EXPECT_EQ(limits.settings().tracking_error_max, 0.05);
+  const std::string bad = error_of(
+      "tasks:\n  - {name: j, type: joint_limits, tracking_error_max: -1}\nlevels:\n"
+      "  - {name: hard, tasks: [j]}\n");
+  EXPECT_NE(bad.find("tasks[0].tracking_error_max: expected a number >= 0"), std::string::npos)
+      << bad;
 }
 
 TEST(ControllerConfig, MistakesNameTheFileLineAndExpectation) {
