@@ -7,9 +7,19 @@ namespace ahqp::solver {
 
 namespace {
 
+// 0·v is 0 for finite v and NaN for ±Inf or NaN, so one sum over contiguous columns answers
+// (vectorised, no early exit: cheaper than Eigen's allFinite() on these small blocks).
 template <typename Block>
 bool all_finite(const Block& block) {
-  return block.allFinite();
+  const double* data = block.data();
+  const auto rows = block.rows();
+  const auto stride = block.outerStride();
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < block.cols(); ++j) {
+    const double* col = data + j * stride;
+    for (Eigen::Index i = 0; i < rows; ++i) sum += 0.0 * col[i];
+  }
+  return sum == 0.0;
 }
 
 // A bound pair is valid when neither is NaN, lower is not +inf, upper is not -inf, lower <= upper.

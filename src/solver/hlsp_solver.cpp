@@ -1,6 +1,7 @@
 // Hierarchical active-set solver with a nullspace basis shared across levels (docs/solver.md).
 #include <ahqp/solver/hlsp_solver.hpp>
 
+#include "dense_kernels.hpp"
 #include "hlsp_workspace.hpp"
 #include "householder_qr.hpp"
 
@@ -34,11 +35,13 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   level_offset_.assign(static_cast<std::size_t>(max_levels_) + 1, 0);
   int largest_level = 0;
   int largest_ls = 0;
+  int largest_eq = 0;
   for (int k = 0; k < max_levels_; ++k) {
     const LevelCapacity& c = capacity.levels[static_cast<std::size_t>(k)];
     level_offset_[k + 1] = level_offset_[k] + total_rows(c);
     largest_level = std::max(largest_level, c.max_equalities + total_rows(c));
     largest_ls = std::max(largest_ls, c.max_equalities + total_rows(c) + n);
+    largest_eq = std::max(largest_eq, c.max_equalities);
   }
   total_rows_ = level_offset_[max_levels_];
   const auto rows = static_cast<std::size_t>(total_rows_);
@@ -72,6 +75,8 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
 
   for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
     v->setZero(n);
+  eq_norm_.setZero(largest_eq);
+  eq_residual_.setZero(largest_eq);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
   work_.setZero(3 * (largest_ls + largest_level + n) + 1);
@@ -114,20 +119,27 @@ double HlspWorkspace::row_dot(int id, const Eigen::VectorXd& v) const {
   const HlspLevel& lv = problem_->level(row_level_[id]);
   const int i = row_local_[id];
   if (row_is_bound_[id] != 0) return lv.bound_coefficient()(i) * v(lv.bound_index()(i));
-  return lv.C().row(i).dot(v);
+  const auto C = lv.C();
+  return detail::dot_strided(C.data() + i, C.outerStride(), v.data(), num_variables_);
 }
 
 void HlspWorkspace::row_project(int id, const Eigen::MatrixXd& basis, int first_column, int columns,
                                 double* out, int out_stride) const {
   const HlspLevel& lv = problem_->level(row_level_[id]);
   const int i = row_local_[id];
-  Eigen::Map<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> target(out, columns,
-                                                                 Eigen::InnerStride<>(out_stride));
+  const long ldb = basis.outerStride();
+  const double* b = basis.data() + first_column * ldb;
   if (row_is_bound_[id] != 0) {
-    target =
-        lv.bound_coefficient()(i) * basis.row(lv.bound_index()(i)).segment(first_column, columns);
+    const double a = lv.bound_coefficient()(i);
+    const int index = lv.bound_index()(i);
+    for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
   } else {
-    target.noalias() = lv.C().row(i) * basis.middleCols(first_column, columns);
+    const auto C = lv.C();
+    const double* row = C.data() + i;
+    const long ldc = C.outerStride();
+    for (int j = 0; j < columns; ++j) {
+      out[j * out_stride] = detail::dot_strided(row, ldc, b + j * ldb, num_variables_);
+    }
   }
 }
 
@@ -137,7 +149,10 @@ void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
   if (row_is_bound_[id] != 0) {
     v(lv.bound_index()(i)) += scale * lv.bound_coefficient()(i);
   } else {
-    v.noalias() += scale * lv.C().row(i).transpose();
+    const auto C = lv.C();
+    const double* row = C.data() + i;
+    const long ldc = C.outerStride();
+    for (int l = 0; l < num_variables_; ++l) v(l) += scale * row[l * ldc];
   }
 }
 
@@ -231,9 +246,12 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
 double HlspWorkspace::level_violation(int k) const {
   const HlspLevel& lv = problem_->level(k);
   double sum = 0.0;
-  for (int i = 0; i < lv.num_equalities(); ++i) {
-    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
-    sum += r * r;
+  const int ne = lv.num_equalities();
+  if (ne > 0) {
+    double* r = eq_residual_.data();
+    for (int i = 0; i < ne; ++i) r[i] = -lv.b()(i);
+    detail::gemv_add(ne, num_variables_, 1.0, lv.A().data(), lv.A().outerStride(), x_.data(), r);
+    sum += detail::dot(r, r, ne);
   }
   const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
   auto add = [&](int id) {
@@ -259,7 +277,19 @@ int HlspWorkspace::level_active_rows(int k) const {
 
 void HlspWorkspace::prepare_level(int k) {
   level_ = k;
-  damping_ = problem_->level(k).damping;
+  const HlspLevel& lv = problem_->level(k);
+  damping_ = lv.damping;
+  {
+    const int ne = lv.num_equalities();
+    const auto A = lv.A();
+    double* norm = eq_norm_.data();
+    for (int i = 0; i < ne; ++i) norm[i] = 0.0;
+    for (int l = 0; l < num_variables_; ++l) {
+      const double* col = A.data() + l * A.outerStride();
+      for (int i = 0; i < ne; ++i) norm[i] += col[i] * col[i];
+    }
+    for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
+  }
   num_hard_ = 0;
   for (int id = 0; id < level_offset_[k]; ++id) {
     if (row_used_[id] != 0 && row_fixed_[id] == 0) hard_ids_[num_hard_++] = id;
@@ -429,20 +459,10 @@ void HlspWorkspace::factorize() {
         side_[id] = 0;
         continue;
       }
-      row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-      auto col = hard_qr_.col(r).head(d);
-      if (side_[id] < 0) col = -col;
-      for (int i = 0; i < r; ++i) {
-        col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                        hard_tau_(i), work);
-      }
-      if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
+      if (!project_hard_row(id, r, rank_tol)) {
         side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
         continue;
       }
-      double beta = 0.0;
-      col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-      hard_qr_(r, r) = beta;
       active_hard_[kept++] = id;
       ++r;
     }
@@ -459,8 +479,9 @@ void HlspWorkspace::factorize() {
   int m = 0;
   if (free_cols > 0) {
     if (ne > 0) {
-      ls_.topLeftCorner(ne, free_cols).noalias() = lv.A() * rotated_.middleCols(r, free_cols);
-      for (int i = 0; i < ne; ++i) max_norm = std::max(max_norm, lv.A().row(i).norm());
+      detail::gemm(ne, num_variables_, free_cols, lv.A().data(), lv.A().outerStride(),
+                   rotated_.col(r).data(), rotated_.outerStride(), ls_.data(), ls_.outerStride());
+      for (int i = 0; i < ne; ++i) max_norm = std::max(max_norm, eq_norm_(i));
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
@@ -488,6 +509,25 @@ void HlspWorkspace::factorize() {
   factor_valid_ = true;
 }
 
+// Writes hard row `id` (signed by its side) projected on the free basis into column r of the
+// hard factorisation, applies the r reflectors before it and makes the next one. False when the
+// row depends on the rows before it (what is left is below `tolerance` of its norm).
+bool HlspWorkspace::project_hard_row(int id, int r, double tolerance) {
+  const int d = free_;
+  double* col = hard_qr_.col(r).data();
+  row_project(id, basis_, 0, d, col, 1);
+  if (side_[id] < 0) {
+    for (int i = 0; i < d; ++i) col[i] = -col[i];
+  }
+  const long ld = hard_qr_.outerStride();
+  for (int i = 0; i < r; ++i) {
+    detail::reflect(hard_qr_.data() + i * ld + i + 1, hard_tau_(i), col + i, d - i);
+  }
+  if (std::sqrt(detail::dot(col + r, col + r, d - r)) <= tolerance * row_norm_(id)) return false;
+  col[r] = detail::make_reflector(col + r, d - r, hard_tau_(r));
+  return true;
+}
+
 // Adds hard row `id` (its side already set) to a valid factorisation: one more reflector for
 // the hard rows, the same reflector applied to the rotated basis and to the least-squares
 // matrix, whose first free column then leaves. False (nothing changed) when the row depends on
@@ -497,19 +537,11 @@ bool HlspWorkspace::append_hard_row(int id) {
   const int r = num_hard_rank_;
   if (r >= d || num_active_hard_ != r) return false;
   double* work = work_.data();
-  row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-  auto col = hard_qr_.col(r).head(d);
-  if (side_[id] < 0) col = -col;
-  for (int i = 0; i < r; ++i) {
-    col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                    hard_tau_(i), work);
-  }
-  if (col.segment(r, d - r).norm() <= settings_->rank_tolerance * row_norm_(id)) return false;
-  double beta = 0.0;
-  col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-  hard_qr_(r, r) = beta;
-  const auto essential = hard_qr_.col(r).segment(r + 1, d - r - 1);
-  rotated_.middleCols(r, d - r).applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+  if (!project_hard_row(id, r, settings_->rank_tolerance)) return false;
+  const double* essential = hard_qr_.col(r).data() + r + 1;
+  const long ldr = rotated_.outerStride();
+  detail::reflect_right(rotated_.data() + r * ldr, ldr, num_variables_, d - r, essential,
+                        hard_tau_(r), work);
   active_hard_[num_active_hard_++] = id;
   num_hard_rank_ = r + 1;
 
@@ -518,8 +550,8 @@ bool HlspWorkspace::append_hard_row(int id) {
   const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
   int m = 0;
   if (new_cols > 0 && data_rows > 0) {
-    auto G = ls_copy_.topLeftCorner(data_rows, old_cols);
-    G.applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+    detail::reflect_right(ls_copy_.data(), ls_copy_.outerStride(), data_rows, old_cols, essential,
+                          hard_tau_(r), work);
     for (int j = 0; j < new_cols; ++j)
       ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
     m = data_rows;
@@ -545,9 +577,8 @@ void HlspWorkspace::solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z
   z.head(free_cols).setZero();
   if (ls_rank_ == 0) return;
   detail::apply_qt(ls_, ls_rows_, ls_rank_, ls_tau_.data(), rhs.head(ls_rows_), work_.data());
-  auto u = rhs.head(ls_rank_);
-  ls_.topLeftCorner(ls_rank_, ls_rank_).triangularView<Eigen::Upper>().solveInPlace(u);
-  for (int j = 0; j < ls_rank_; ++j) z(ls_perm_[j]) = u(j);
+  detail::solve_upper(ls_.data(), ls_.outerStride(), ls_rank_, rhs.data());
+  for (int j = 0; j < ls_rank_; ++j) z(ls_perm_[j]) = rhs(j);
 }
 
 // p_ ← the step from x_ to the minimiser of the level's objective on the working set.
@@ -564,7 +595,10 @@ void HlspWorkspace::compute_step() {
     for (int i = 0; i < j; ++i) t -= hard_qr_(i, j) * y_(i);
     y_(j) = t / hard_qr_(j, j);
   }
-  p0_.noalias() = rotated_.leftCols(h) * y_.head(h);
+  const int n = num_variables_;
+  const long ldr = rotated_.outerStride();
+  p0_.setZero();
+  detail::gemv_add(n, h, 1.0, rotated_.data(), ldr, y_.data(), p0_.data());
   xp_ = x_ + p0_;
   if (free_cols == 0 || ls_rows_ == 0) {
     p_ = p0_;
@@ -574,7 +608,7 @@ void HlspWorkspace::compute_step() {
   int m = 0;
   if (ne > 0) {
     rhs_.head(ne) = lv.b();
-    rhs_.head(ne).noalias() -= lv.A() * xp_;
+    detail::gemv_add(ne, n, -1.0, lv.A().data(), lv.A().outerStride(), xp_.data(), rhs_.data());
   }
   m = ne;
   for (int j = 0; j < num_soft_; ++j) {
@@ -584,18 +618,20 @@ void HlspWorkspace::compute_step() {
   }
   if (damping_ > 0.0) {
     g_ = xp_ - x_start_;
-    rhs_.segment(m, free_cols).noalias() =
-        -damping_ * (rotated_.middleCols(h, free_cols).transpose() * g_);
+    detail::gemv_transposed(n, free_cols, rotated_.data() + h * ldr, ldr, g_.data(),
+                            rhs_.data() + m);
+    rhs_.segment(m, free_cols) *= -damping_;
     m += free_cols;
   }
   res_.head(m) = rhs_.head(m);
   solve_least_squares(rhs_, z_);
   // One step of iterative refinement on the least-squares system.
-  res_.head(m).noalias() -= ls_copy_.topLeftCorner(m, free_cols) * z_.head(free_cols);
+  detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
+                   res_.data());
   solve_least_squares(res_, dz_);
   z_.head(free_cols) += dz_.head(free_cols);
   p_ = p0_;
-  p_.noalias() += rotated_.middleCols(h, free_cols) * z_.head(free_cols);
+  detail::gemv_add(n, free_cols, 1.0, rotated_.data() + h * ldr, ldr, z_.data(), p_.data());
 }
 
 // Largest step in [0, 1] along p_ keeping every inactive hard and soft row inside its interval;
@@ -632,15 +668,28 @@ int HlspWorkspace::worst_multiplier() {
   // Gradient of ½‖residuals‖² + ½ρ²‖x − x_start‖².
   // Multipliers below dual_tolerance times the gradient the data can produce (‖row‖ times the
   // row's scale) are rounding noise, not a reason to release a row.
-  g_ = damping_ * damping_ * (x_ - x_start_);
-  double scale = damping_ * damping_ * x_scale_;
-  double force_scale = damping_ * damping_ * (x_ - x_start_).norm();
-  for (int i = 0; i < lv.num_equalities(); ++i) {
-    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
-    g_.noalias() += r * lv.A().row(i).transpose();
-    const double norm = lv.A().row(i).norm();
-    scale = std::max(scale, norm * (norm * x_scale_ + std::abs(lv.b()(i))));
-    force_scale += std::abs(r) * norm;
+  const int n = num_variables_;
+  double scale = 0.0;
+  double force_scale = 0.0;
+  if (damping_ > 0.0) {
+    g_ = damping_ * damping_ * (x_ - x_start_);
+    scale = damping_ * damping_ * x_scale_;
+    force_scale = damping_ * damping_ * (x_ - x_start_).norm();
+  } else {
+    g_.setZero();
+  }
+  const int ne = lv.num_equalities();
+  if (ne > 0) {
+    const auto A = lv.A();
+    double* r = eq_residual_.data();
+    for (int i = 0; i < ne; ++i) r[i] = -lv.b()(i);
+    detail::gemv_add(ne, n, 1.0, A.data(), A.outerStride(), x_.data(), r);
+    for (int l = 0; l < n; ++l) g_(l) += detail::dot(A.data() + l * A.outerStride(), r, ne);
+    for (int i = 0; i < ne; ++i) {
+      const double norm = eq_norm_(i);
+      scale = std::max(scale, norm * (norm * x_scale_ + std::abs(lv.b()(i))));
+      force_scale += std::abs(r[i]) * norm;
+    }
   }
   for (int j = 0; j < num_soft_; ++j) {
     const int id = soft_ids_[j];
@@ -663,11 +712,11 @@ int HlspWorkspace::worst_multiplier() {
     }
   }
   if (h == 0) return worst;
-  gz_.head(d).noalias() = basis_.leftCols(d).transpose() * g_;
+  detail::gemv_transposed(n, d, basis_.data(), basis_.outerStride(), g_.data(), gz_.data());
   detail::apply_qt(hard_qr_, d, h, hard_tau_.data(), gz_.head(d), work_.data());
   auto lambda = gz_.head(h);
   lambda = -lambda;
-  hard_qr_.topLeftCorner(h, h).triangularView<Eigen::Upper>().solveInPlace(lambda);
+  detail::solve_upper(hard_qr_.data(), hard_qr_.outerStride(), h, lambda.data());
   for (int j = 0; j < h; ++j) {
     const int id = active_hard_[j];
     if (row_equal_[id] != 0) continue;
@@ -717,8 +766,13 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
     const int id = fixed_ids_[c];
     if (id < 0) {
       const int i = -1 - id;
-      fix_qr_.col(c).head(d).noalias() = basis_.leftCols(d).transpose() * lv.A().row(i).transpose();
-      const double norm = lv.A().row(i).norm();
+      const auto A = lv.A();
+      double* out = fix_qr_.col(c).data();
+      for (int j = 0; j < d; ++j) {
+        out[j] = detail::dot_strided(A.data() + i, A.outerStride(), basis_.col(j).data(),
+                                     num_variables_);
+      }
+      const double norm = eq_norm_(i);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
       row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);

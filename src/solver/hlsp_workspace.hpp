@@ -40,6 +40,7 @@ class HlspWorkspace {
   bool try_warm_jump(int k);
   void activate_violated_soft();
   void factorize();
+  bool project_hard_row(int id, int r, double tolerance);
   bool append_hard_row(int id);
   void compute_step();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
@@ -84,6 +85,8 @@ class HlspWorkspace {
   std::vector<int> fixed_ids_;  // rows to fix at the end of a level (-1 - i: equality row i)
 
   // Geometry: x = point, columns 0..free_-1 of basis_ span the directions left by solved levels.
+  Eigen::VectorXd eq_norm_;              // of the current level's equality rows
+  mutable Eigen::VectorXd eq_residual_;  // scratch for A x − b
   Eigen::VectorXd x_, x_start_, x_trial_, p_, p0_, xp_, g_, gz_, y_, z_, dz_, rhs_, res_, work_;
   Eigen::MatrixXd basis_;  // n × n, orthonormal columns
   int free_ = 0;

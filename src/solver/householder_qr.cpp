@@ -1,22 +1,42 @@
 #include "householder_qr.hpp"
 
+#include "dense_kernels.hpp"
+
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 namespace ahqp::solver::detail {
+
+double make_reflector(double* x, int len, double& tau) {
+  const double c0 = x[0];
+  const double tail = len > 1 ? dot(x + 1, x + 1, len - 1) : 0.0;
+  if (tail <= std::numeric_limits<double>::min()) {
+    tau = 0.0;
+    for (int i = 1; i < len; ++i) x[i] = 0.0;
+    return c0;
+  }
+  double beta = std::sqrt(c0 * c0 + tail);
+  if (c0 >= 0.0) beta = -beta;
+  const double scale = 1.0 / (c0 - beta);
+  for (int i = 1; i < len; ++i) x[i] *= scale;
+  tau = (beta - c0) / beta;
+  return beta;
+}
 
 int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, double tolerance,
                double* work) {
   const int m = static_cast<int>(a.rows());
   const int c = static_cast<int>(a.cols());
-  // work[0, c): remaining column norms (downdated), work[c, 2c): norms at the last recompute,
-  // work[2c, ...): scratch for the reflectors.
+  const long ld = a.outerStride();
+  double* A = a.data();
+  // work[0, c): remaining column norms (downdated), work[c, 2c): norms at the last recompute.
   double* norms = work;
   double* reference = work + c;
-  double* scratch = work + 2 * c;
   for (int j = 0; j < c; ++j) {
     perm[j] = j;
-    norms[j] = reference[j] = a.col(j).norm();
+    norms[j] = reference[j] = std::sqrt(dot(A + j * ld, A + j * ld, m));
   }
   const int steps = std::min(m, c);
   int rank = 0;
@@ -32,27 +52,24 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
     }
     if (best < 0) break;
     if (best != i) {
-      a.col(i).swap(a.col(best));
+      std::swap_ranges(A + i * ld, A + i * ld + m, A + best * ld);
       std::swap(perm[i], perm[best]);
       std::swap(column_weight[i], column_weight[best]);
       std::swap(norms[i], norms[best]);
       std::swap(reference[i], reference[best]);
     }
-    double beta = 0.0;
-    a.col(i).segment(i, m - i).makeHouseholderInPlace(tau[i], beta);
-    a(i, i) = beta;
-    if (i + 1 < c) {
-      a.block(i, i + 1, m - i, c - i - 1)
-          .applyHouseholderOnTheLeft(a.col(i).segment(i + 1, m - i - 1), tau[i], scratch);
-    }
+    double* head = A + i * ld + i;
+    head[0] = make_reflector(head, m - i, tau[i]);
+    for (int j = i + 1; j < c; ++j) reflect(head + 1, tau[i], A + j * ld + i, m - i);
     // Downdate the remaining norms; recompute one when cancellation has eaten its digits.
     for (int j = i + 1; j < c; ++j) {
       if (norms[j] == 0.0) continue;
-      const double ratio = std::abs(a(i, j)) / norms[j];
+      const double* col = A + j * ld;
+      const double ratio = std::abs(col[i]) / norms[j];
       const double left = std::max(0.0, (1.0 - ratio) * (1.0 + ratio));
       const double estimate = norms[j] / reference[j];
       if (left * estimate * estimate <= 1e-8) {
-        norms[j] = reference[j] = a.col(j).segment(i + 1, m - i - 1).norm();
+        norms[j] = reference[j] = std::sqrt(dot(col + i + 1, col + i + 1, m - i - 1));
       } else {
         norms[j] *= std::sqrt(left);
       }
@@ -63,18 +80,34 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
 }
 
 void apply_qt(const Eigen::MatrixXd& storage, int m, int rank, const double* tau, VectorRef v,
-              double* work) {
-  for (int i = 0; i < rank; ++i) {
-    v.segment(i, m - i).applyHouseholderOnTheLeft(storage.col(i).segment(i + 1, m - i - 1), tau[i],
-                                                  work);
+              double* /*work*/) {
+  const long ld = storage.outerStride();
+  for (int i = 0; i < rank; ++i)
+    reflect(storage.data() + i * ld + i + 1, tau[i], v.data() + i, m - i);
+}
+
+void reflect_right(double* z, long ldz, int rows, int cols, const double* essential, double tau,
+                   double* work) {
+  if (tau == 0.0) return;
+  // w = Z v, then Z -= τ w vᵀ.
+  for (int r = 0; r < rows; ++r) work[r] = z[r];
+  gemv_add(rows, cols - 1, 1.0, z + ldz, ldz, essential, work);
+  for (int r = 0; r < rows; ++r) z[r] -= tau * work[r];
+  for (int l = 0; l + 1 < cols; ++l) {
+    const double s = tau * essential[l];
+    double* col = z + (l + 1) * ldz;
+    for (int r = 0; r < rows; ++r) col[r] -= s * work[r];
   }
 }
 
 void apply_q_right(const Eigen::MatrixXd& storage, int m, int rank, const double* tau, MatrixRef z,
                    double* work) {
+  const long ld = storage.outerStride();
+  const long ldz = z.outerStride();
+  const int rows = static_cast<int>(z.rows());
   for (int i = 0; i < rank; ++i) {
-    z.middleCols(i, m - i).applyHouseholderOnTheRight(storage.col(i).segment(i + 1, m - i - 1),
-                                                      tau[i], work);
+    reflect_right(z.data() + i * ldz, ldz, rows, m - i, storage.data() + i * ld + i + 1, tau[i],
+                  work);
   }
 }
 

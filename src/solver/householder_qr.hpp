@@ -10,6 +10,15 @@ namespace ahqp::solver::detail {
 using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
 using VectorRef = Eigen::Ref<Eigen::VectorXd>;
 
+/// Turns x (len entries) into a Householder vector in place: (I − τ v vᵀ) x = β e₁ with
+/// v = [1; x[1:]] on exit; returns β (x[0] itself is left for the caller to overwrite).
+double make_reflector(double* x, int len, double& tau);
+
+/// Z ← Z (I − τ v vᵀ), v = [1; essential], Z rows × cols column-major with leading dimension ldz.
+/// `work` needs `rows` entries.
+void reflect_right(double* z, long ldz, int rows, int cols, const double* essential, double tau,
+                   double* work);
+
 /// Column-pivoted Householder QR of the m×c block `a`, in place: A P = Q R.
 /// The pivot is the column of largest remaining norm times `column_weight[j]` (so rows of very
 /// different scale compete fairly); the factorisation stops when that weighted norm is at most

@@ -1,0 +1,73 @@
+// Plain loops over column-major storage for the solver's small dense products (internal).
+// At the sizes of a control stack (n ≈ 10–30) Eigen's dynamic-size products spend more time
+// choosing a kernel than computing; these loops vectorise on contiguous columns instead.
+#pragma once
+
+namespace ahqp::solver::detail {
+
+/// Σ a[i]·b[i] over n contiguous entries.
+inline double dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+
+/// Σ a[i·stride]·b[i]: a row of a column-major matrix against a contiguous vector.
+inline double dot_strided(const double* a, long stride, const double* b, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i * stride] * b[i];
+  return s;
+}
+
+/// y[0:m] += alpha · A x, A m × c column-major with leading dimension lda.
+inline void gemv_add(int m, int c, double alpha, const double* A, long lda, const double* x,
+                     double* y) {
+  for (int j = 0; j < c; ++j) {
+    const double s = alpha * x[j];
+    const double* col = A + j * lda;
+    for (int i = 0; i < m; ++i) y[i] += s * col[i];
+  }
+}
+
+/// y[0:c] = Aᵀ x, A m × c column-major with leading dimension lda.
+inline void gemv_transposed(int m, int c, const double* A, long lda, const double* x, double* y) {
+  for (int j = 0; j < c; ++j) y[j] = dot(A + j * lda, x, m);
+}
+
+/// out (m × c, ldo) = R (m × n, ldr) · B (n × c, ldb), all column-major.
+inline void gemm(int m, int n, int c, const double* R, long ldr, const double* B, long ldb,
+                 double* out, long ldo) {
+  for (int j = 0; j < c; ++j) {
+    double* o = out + j * ldo;
+    for (int i = 0; i < m; ++i) o[i] = 0.0;
+    gemv_add(m, n, 1.0, R, ldr, B + j * ldb, o);
+  }
+}
+
+/// x ← (I − τ v vᵀ) x with v = [1; essential], x of length len (contiguous).
+inline void reflect(const double* essential, double tau, double* x, int len) {
+  if (tau == 0.0) return;
+  const double s = tau * (x[0] + dot(essential, x + 1, len - 1));
+  x[0] -= s;
+  for (int i = 1; i < len; ++i) x[i] -= s * essential[i - 1];
+}
+
+/// Solves U u = rhs in place, U the leading r × r upper triangle of column-major storage.
+inline void solve_upper(const double* U, long ldu, int r, double* u) {
+  for (int j = r - 1; j >= 0; --j) {
+    const double* col = U + j * ldu;
+    u[j] /= col[j];
+    const double s = u[j];
+    for (int i = 0; i < j; ++i) u[i] -= s * col[i];
+  }
+}
+
+/// Solves Uᵀ u = rhs in place (forward substitution), U as in solve_upper.
+inline void solve_upper_transposed(const double* U, long ldu, int r, double* u) {
+  for (int j = 0; j < r; ++j) {
+    const double* col = U + j * ldu;
+    u[j] = (u[j] - dot(col, u, j)) / col[j];
+  }
+}
+
+}  // namespace ahqp::solver::detail
