@@ -1,25 +1,32 @@
 #include <ahqp/solver/hlsp_problem.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ahqp::solver {
 
 namespace {
 
-// 0·v is 0 for finite v and NaN for ±Inf or NaN, so one sum over contiguous columns answers
-// (vectorised, no early exit: cheaper than Eigen's allFinite() on these small blocks).
+// A double is finite when its exponent bits are not all ones. The largest exponent field over
+// the block is an integer maximum, which vectorises (a floating-point sum would be one long
+// dependency chain, and Eigen's allFinite() is slower still on these small strided blocks).
 template <typename Block>
 bool all_finite(const Block& block) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
   const double* data = block.data();
   const auto rows = block.rows();
   const auto stride = block.outerStride();
-  double sum = 0.0;
+  std::uint64_t largest = 0;
   for (Eigen::Index j = 0; j < block.cols(); ++j) {
     const double* col = data + j * stride;
-    for (Eigen::Index i = 0; i < rows; ++i) sum += 0.0 * col[i];
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      largest = std::max(largest, std::bit_cast<std::uint64_t>(col[i]) & kExponent);
+    }
   }
-  return sum == 0.0;
+  return largest < kExponent;
 }
 
 // A bound pair is valid when neither is NaN, lower is not +inf, upper is not -inf, lower <= upper.
@@ -109,7 +116,7 @@ HlspError HlspProblem::validate_level(int k) const {
   for (int i = 0; i < lv.num_bounds(); ++i) {
     const int index = lv.bound_index()(i);
     if (index < 0 || index >= num_variables_) return HlspError::kBadIndex;
-    if (lv.bound_coefficient()(i) == 0.0) return HlspError::kSizeMismatch;
+    if (lv.bound_coefficient()(i) == 0.0) return HlspError::kBadIndex;  // as documented
     const HlspError error = check_interval(lv.bound_lower()(i), lv.bound_upper()(i));
     if (error != HlspError::kNone) return error;
   }

@@ -61,6 +61,45 @@ TEST(HlspSolverInvalidInput, NonFiniteEntriesAreNamed) {
   expect_invalid(p, HlspError::kNonFinite, 1);
 }
 
+// Every entry of every matrix, right-hand side and bound coefficient, with each non-finite value
+// (and huge or tiny finite values, which must pass).
+TEST(HlspSolverInvalidInput, EveryNonFiniteEntryIsFoundAndFiniteExtremesPass) {
+  const double kBad[] = {kNaN, kInf, -kInf};
+  const double kFine[] = {std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::denorm_min(), -1e-300};
+  for (int k = 0; k < 2; ++k) {
+    for (int which = 0; which < 4; ++which) {
+      HlspProblem base = valid_problem();
+      HlspLevel& lv = base.level(k);
+      const int rows = which == 0   ? static_cast<int>(lv.A().size())
+                       : which == 1 ? static_cast<int>(lv.b().size())
+                       : which == 2 ? static_cast<int>(lv.C().size())
+                                    : static_cast<int>(lv.bound_coefficient().size());
+      for (int e = 0; e < rows; ++e) {
+        auto entry = [&](HlspProblem& p) -> double& {
+          HlspLevel& l = p.level(k);
+          if (which == 0) return l.A()(e % l.A().rows(), e / l.A().rows());
+          if (which == 1) return l.b()(e);
+          if (which == 2) return l.C()(e % l.C().rows(), e / l.C().rows());
+          return l.bound_coefficient()(e);
+        };
+        for (double bad : kBad) {
+          HlspProblem p = valid_problem();
+          entry(p) = bad;
+          SCOPED_TRACE(testing::Message() << "level " << k << " array " << which << " entry " << e
+                                          << " value " << bad);
+          expect_invalid(p, HlspError::kNonFinite, k);
+        }
+        for (double fine : kFine) {
+          HlspProblem p = valid_problem();
+          entry(p) = fine;
+          EXPECT_EQ(p.validate(), HlspError::kNone) << "level " << k << " array " << which;
+        }
+      }
+    }
+  }
+}
+
 TEST(HlspSolverInvalidInput, CrossedOrNaNBoundsAreNamed) {
   HlspProblem p = valid_problem();
   p.level(0).lower()(0) = 2.0;
@@ -73,6 +112,9 @@ TEST(HlspSolverInvalidInput, CrossedOrNaNBoundsAreNamed) {
 TEST(HlspSolverInvalidInput, BadBoundIndexIsNamed) {
   HlspProblem p = valid_problem();
   p.level(0).bound_index()(0) = 3;
+  expect_invalid(p, HlspError::kBadIndex, 0);
+  p = valid_problem();
+  p.level(0).bound_coefficient()(0) = -0.0;  // docs/solver.md: a bound with coefficient 0
   expect_invalid(p, HlspError::kBadIndex, 0);
 }
 
