@@ -63,6 +63,9 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   row_lower_.setZero(total_rows_);
   row_upper_.setZero(total_rows_);
   row_norm_.setOnes(total_rows_);
+  row_index_.assign(rows, -1);
+  row_coefficient_.setOnes(total_rows_);
+  dense_rows_.setZero(n, total_rows_);
   side_.assign(rows, 0);
   warm_side_.assign(rows * static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
   warm_valid_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
@@ -116,43 +119,34 @@ bool HlspWorkspace::fits(const HlspProblem& problem) const {
 // Row access. A row id is a general row of C or a bound row of its level.
 
 double HlspWorkspace::row_dot(int id, const Eigen::VectorXd& v) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
-  if (row_is_bound_[id] != 0) return lv.bound_coefficient()(i) * v(lv.bound_index()(i));
-  const auto C = lv.C();
-  return detail::dot_strided(C.data() + i, C.outerStride(), v.data(), num_variables_);
+  const int index = row_index_[id];
+  if (index >= 0) return row_coefficient_(id) * v(index);
+  return detail::dot(dense_rows_.col(id).data(), v.data(), num_variables_);
 }
 
 void HlspWorkspace::row_project(int id, const Eigen::MatrixXd& basis, int first_column, int columns,
                                 double* out, int out_stride) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
   const long ldb = basis.outerStride();
   const double* b = basis.data() + first_column * ldb;
-  if (row_is_bound_[id] != 0) {
-    const double a = lv.bound_coefficient()(i);
-    const int index = lv.bound_index()(i);
+  const int index = row_index_[id];
+  if (index >= 0) {
+    const double a = row_coefficient_(id);
     for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
   } else {
-    const auto C = lv.C();
-    const double* row = C.data() + i;
-    const long ldc = C.outerStride();
+    const double* row = dense_rows_.col(id).data();
     for (int j = 0; j < columns; ++j) {
-      out[j * out_stride] = detail::dot_strided(row, ldc, b + j * ldb, num_variables_);
+      out[j * out_stride] = detail::dot(row, b + j * ldb, num_variables_);
     }
   }
 }
 
 void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
-  if (row_is_bound_[id] != 0) {
-    v(lv.bound_index()(i)) += scale * lv.bound_coefficient()(i);
+  const int index = row_index_[id];
+  if (index >= 0) {
+    v(index) += scale * row_coefficient_(id);
   } else {
-    const auto C = lv.C();
-    const double* row = C.data() + i;
-    const long ldc = C.outerStride();
-    for (int l = 0; l < num_variables_; ++l) v(l) += scale * row[l * ldc];
+    const double* row = dense_rows_.col(id).data();
+    for (int l = 0; l < num_variables_; ++l) v(l) += scale * row[l];
   }
 }
 
@@ -188,7 +182,14 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
       row_used_[id] = 1;
       row_lower_(id) = lv.lower()(i);
       row_upper_(id) = lv.upper()(i);
-      row_norm_(id) = std::max(lv.C().row(i).norm(), std::numeric_limits<double>::min());
+      row_index_[id] = -1;
+      // A contiguous copy: rows of the column-major C are strided.
+      double* row = dense_rows_.col(id).data();
+      const double* source = lv.C().data() + i;
+      const long stride = lv.C().outerStride();
+      for (int l = 0; l < n; ++l) row[l] = source[l * stride];
+      row_norm_(id) =
+          std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
     }
     for (int i = 0; i < lv.num_bounds(); ++i) {
       const int id = level_offset_[k] + c.max_inequalities + i;
@@ -198,6 +199,8 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
       row_used_[id] = 1;
       row_lower_(id) = lo;
       row_upper_(id) = up;
+      row_index_[id] = lv.bound_index()(i);
+      row_coefficient_(id) = a;
       row_norm_(id) = std::abs(a);
     }
   }

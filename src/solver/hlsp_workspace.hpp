@@ -69,6 +69,9 @@ class HlspWorkspace {
   std::vector<int> row_level_, row_local_;
   std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_;
   Eigen::VectorXd row_lower_, row_upper_, row_norm_;
+  std::vector<int> row_index_;          // a bound row's variable, -1 for a general row
+  Eigen::VectorXd row_coefficient_;     // a bound row's coefficient
+  Eigen::MatrixXd dense_rows_;          // n × rows: general row id in column id (contiguous)
   std::vector<signed char> side_;       // working set: 0 inactive, -1 at lower, +1 at upper
   std::vector<signed char> warm_side_;  // [level * total_rows_ + id] at the end of that level
   std::vector<unsigned char> warm_valid_;
