@@ -11,7 +11,7 @@ bool is_small_positive(double value) {
 }  // namespace
 
 HlspError HlspSettings::validate() const {
-  if (max_iterations < 1) return HlspError::kBadSettings;
+  if (max_iterations < 1 || warm_changes_per_row < 0) return HlspError::kBadSettings;
   if (!is_small_positive(rank_tolerance) || !is_small_positive(feasibility_tolerance) ||
       !is_small_positive(dual_tolerance)) {
     return HlspError::kBadSettings;

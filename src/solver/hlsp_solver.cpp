@@ -223,7 +223,9 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     const int before = iterations_left_;
+    restarted_cold_ = false;
     const bool complete = solve_level(k);
+    report.restarted_cold = restarted_cold_;
     report.iterations = before - iterations_left_;
     result.iterations += report.iterations;
     if (!x_.allFinite()) x_ = x_start_;  // defensive: never hand out NaN
@@ -240,7 +242,10 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     report.active_rows = level_active_rows(k);
     if (k >= solved) {
       report.rank = 0;
-      if (k > solved) report.iterations = 0;
+      if (k > solved) {
+        report.iterations = 0;
+        report.restarted_cold = false;
+      }
     }
   }
   result.x = x_;
@@ -329,7 +334,8 @@ bool HlspWorkspace::try_warm_jump(int k) {
     saved_ids_[j] = active_hard_[j];
     saved_sides_[j] = side_[active_hard_[j]];
   }
-  const int saved_count = num_active_hard_;
+  saved_count_ = num_active_hard_;
+  const int saved_count = saved_count_;
   for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
   num_active_hard_ = 0;
   for (int j = 0; j < num_hard_; ++j) {
@@ -371,6 +377,19 @@ bool HlspWorkspace::try_warm_jump(int k) {
   return false;
 }
 
+// Back to the level's cold start: its starting point, no soft row in the working set but the
+// equal-bound ones, and the hard rows active at the end of the previous level.
+void HlspWorkspace::restart_level_cold() {
+  x_ = x_start_;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    side_[id] = row_equal_[id] != 0 ? 1 : 0;
+  }
+  set_hard_active(saved_ids_.data(), saved_sides_.data(), saved_count_);
+  activate_violated_soft();
+  restarted_cold_ = true;
+}
+
 // A soft row outside its interval is put in the working set on that side: its slack absorbs the
 // difference, so the point stays feasible for the level's QP in (x, w).
 void HlspWorkspace::activate_violated_soft() {
@@ -396,10 +415,23 @@ bool HlspWorkspace::solve_level(int k) {
   if (num_soft_ == 0 && lv.num_equalities() == 0 && damping_ == 0.0) return true;  // empty level
   // After a successful jump x is the minimiser of the factorised working set already: go
   // straight to the multipliers unless a soft row had to join the set.
-  bool at_minimiser = settings_->warm_start && warm_valid_[k] != 0 && try_warm_jump(k);
+  const bool warm = settings_->warm_start && warm_valid_[k] != 0;
+  bool at_minimiser = warm && try_warm_jump(k);
   activate_violated_soft();
   at_minimiser = at_minimiser && factor_valid_;
+  // Anti-cycling: a warm-started level that has not settled after two changes per row it can
+  // change starts again cold, from the level's starting point and working set (a cold solve
+  // reaches the optimum from there; the global cap still bounds the whole solve).
+  const int warm_budget = warm ? settings_->warm_changes_per_row * (num_hard_ + num_soft_) + 2 : 0;
+  int level_changes = 0;
+  bool restarted = !warm;
   for (;;) {
+    if (!restarted && level_changes > warm_budget) {
+      restart_level_cold();
+      restarted = true;
+      at_minimiser = false;
+    }
+    ++level_changes;
     if (!at_minimiser) {
       if (!factor_valid_) factorize();
       compute_step();
@@ -439,6 +471,18 @@ bool HlspWorkspace::solve_level(int k) {
     }
     if (row_level_[release] < k) hard_valid_ = false;
     side_[release] = 0;
+    if (row_level_[release] == k) {
+      // A soft row pulled inside its interval at one side may lie beyond the other (a warm set
+      // from another problem, or a narrow interval): it changes side instead of leaving, as an
+      // inactive soft row must lie inside its interval (its slack is zero there).
+      const double value = row_dot(release, x_);
+      const double tol = settings_->feasibility_tolerance * row_scale(release, x_scale_);
+      if (value > row_upper_(release) + tol) {
+        side_[release] = 1;
+      } else if (value < row_lower_(release) - tol) {
+        side_[release] = -1;
+      }
+    }
     factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
   }

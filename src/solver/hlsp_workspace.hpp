@@ -38,6 +38,7 @@ class HlspWorkspace {
   void prepare_level(int k);
   void set_hard_active(const int* ids, const signed char* sides, int count);
   bool try_warm_jump(int k);
+  void restart_level_cold();
   void activate_violated_soft();
   void factorize();
   bool project_hard_row(int id, int r, double tolerance);
@@ -83,7 +84,9 @@ class HlspWorkspace {
   int num_soft_ = 0;
   std::vector<int> active_hard_;  // working set among hard rows, in factorisation order
   int num_active_hard_ = 0;
-  std::vector<int> saved_ids_;
+  std::vector<int> saved_ids_;  // the hard working set at the start of the level
+  int saved_count_ = 0;
+  bool restarted_cold_ = false;  // the current level was restarted by the anti-cycling guard
   std::vector<signed char> saved_sides_;
   std::vector<int> fixed_ids_;  // rows to fix at the end of a level (-1 - i: equality row i)
 

@@ -15,6 +15,7 @@ struct LevelReport {
   int active_rows = 0;     ///< inequality and bound rows of this level at or beyond a bound at x
   int iterations = 0;      ///< active-set changes while this level was being solved
   int rank = 0;            ///< directions of x this level fixed
+  bool restarted_cold = false;  ///< the anti-cycling safeguard restarted this warm-started level
 };
 
 /// Result of HlspSolver::solve. Sized at setup; a solve never allocates it again.

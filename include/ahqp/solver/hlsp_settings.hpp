@@ -20,6 +20,9 @@ struct HlspSettings {
   double dual_tolerance = 1e-9;
   /// Start from the active set of the previous solve (consecutive control ticks differ little).
   bool warm_start = true;
+  /// Anti-cycling: a warm-started level that makes more than this many active-set changes per
+  /// inequality row it involves (plus 2) restarts once from its cold starting point.
+  int warm_changes_per_row = 2;
 
   HlspError validate() const;
 };
