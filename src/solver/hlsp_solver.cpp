@@ -463,13 +463,16 @@ bool HlspWorkspace::solve_level(int k) {
     const int release = worst_multiplier();
     if (release < 0) return true;
     if (row_level_[release] < k) {
-      int w = 0;
-      for (int j = 0; j < num_active_hard_; ++j) {
-        if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+      int j = 0;
+      while (active_hard_[j] != release) ++j;
+      if (hard_valid_ && num_active_hard_ == num_hard_rank_) {
+        remove_hard_row(j);  // O(h·(h + n)) instead of a refactorisation
+      } else {
+        for (; j + 1 < num_active_hard_; ++j) active_hard_[j] = active_hard_[j + 1];
+        --num_active_hard_;
+        hard_valid_ = false;
       }
-      num_active_hard_ = w;
     }
-    if (row_level_[release] < k) hard_valid_ = false;
     side_[release] = 0;
     if (row_level_[release] == k) {
       // A soft row pulled inside its interval at one side may lie beyond the other (a warm set
@@ -498,6 +501,7 @@ void HlspWorkspace::factorize() {
   // The hard part (and the rotated basis) only changes with the hard working set; a change of
   // soft rows refactorises the least-squares part alone.
   if (!hard_valid_) {
+    rotated_.leftCols(d) = basis_.leftCols(d);
     int r = 0;
     int kept = 0;
     for (int j = 0; j < num_active_hard_; ++j) {
@@ -515,8 +519,6 @@ void HlspWorkspace::factorize() {
     }
     num_active_hard_ = kept;
     num_hard_rank_ = r;
-    rotated_.leftCols(d) = basis_.leftCols(d);
-    detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
     hard_valid_ = true;
   }
   const int r = num_hard_rank_;
@@ -556,23 +558,63 @@ void HlspWorkspace::factorize() {
   factor_valid_ = true;
 }
 
-// Writes hard row `id` (signed by its side) projected on the free basis into column r of the
-// hard factorisation, applies the r reflectors before it and makes the next one. False when the
-// row depends on the rows before it (what is left is below `tolerance` of its norm).
+// Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
+// coordinates in the rotated basis give column r of R (entries above the diagonal), the rest one
+// Householder reflector (kept below the diagonal) that is applied to the free columns of the
+// rotated basis. False (nothing changed) when the row depends on the rows before it (what is
+// left is below `tolerance` of its norm).
 bool HlspWorkspace::project_hard_row(int id, int r, double tolerance) {
   const int d = free_;
   double* col = hard_qr_.col(r).data();
-  row_project(id, basis_, 0, d, col, 1);
+  row_project(id, rotated_, 0, d, col, 1);
   if (side_[id] < 0) {
     for (int i = 0; i < d; ++i) col[i] = -col[i];
   }
-  const long ld = hard_qr_.outerStride();
-  for (int i = 0; i < r; ++i) {
-    detail::reflect(hard_qr_.data() + i * ld + i + 1, hard_tau_(i), col + i, d - i);
-  }
   if (std::sqrt(detail::dot(col + r, col + r, d - r)) <= tolerance * row_norm_(id)) return false;
   col[r] = detail::make_reflector(col + r, d - r, hard_tau_(r));
+  const long ldr = rotated_.outerStride();
+  detail::reflect_right(rotated_.data() + r * ldr, ldr, num_variables_, d - r, col + r + 1,
+                        hard_tau_(r), work_.data());
   return true;
+}
+
+// Removes the hard row at position j of the factorisation: the columns of R after it shift left
+// (upper Hessenberg), Givens rotations on consecutive rows make R triangular again and turn the
+// same pairs of rotated columns; the last hard column becomes the first free one. O(h·(h + n)).
+void HlspWorkspace::remove_hard_row(int j) {
+  const int h = num_hard_rank_;
+  const int n = num_variables_;
+  for (int c = j; c + 1 < h; ++c) {
+    double* dst = hard_qr_.col(c).data();
+    const double* src = hard_qr_.col(c + 1).data();
+    for (int i = 0; i <= c + 1; ++i) dst[i] = src[i];
+    active_hard_[c] = active_hard_[c + 1];
+  }
+  for (int i = j; i + 1 < h; ++i) {
+    const double a = hard_qr_(i, i);
+    const double b = hard_qr_(i + 1, i);
+    const double r = std::hypot(a, b);
+    if (r == 0.0) continue;
+    const double cs = a / r;
+    const double sn = b / r;
+    for (int c = i; c + 1 < h; ++c) {
+      const double top = hard_qr_(i, c);
+      const double bottom = hard_qr_(i + 1, c);
+      hard_qr_(i, c) = cs * top + sn * bottom;
+      hard_qr_(i + 1, c) = -sn * top + cs * bottom;
+    }
+    hard_qr_(i + 1, i) = 0.0;
+    double* u = rotated_.col(i).data();
+    double* v = rotated_.col(i + 1).data();
+    for (int l = 0; l < n; ++l) {
+      const double x = u[l];
+      const double y = v[l];
+      u[l] = cs * x + sn * y;
+      v[l] = -sn * x + cs * y;
+    }
+  }
+  num_hard_rank_ = h - 1;
+  num_active_hard_ = h - 1;
 }
 
 // Adds hard row `id` (its side already set) to a valid factorisation: one more reflector for
@@ -586,9 +628,6 @@ bool HlspWorkspace::append_hard_row(int id) {
   double* work = work_.data();
   if (!project_hard_row(id, r, settings_->rank_tolerance)) return false;
   const double* essential = hard_qr_.col(r).data() + r + 1;
-  const long ldr = rotated_.outerStride();
-  detail::reflect_right(rotated_.data() + r * ldr, ldr, num_variables_, d - r, essential,
-                        hard_tau_(r), work);
   active_hard_[num_active_hard_++] = id;
   num_hard_rank_ = r + 1;
 
@@ -710,7 +749,6 @@ int HlspWorkspace::line_search(double& alpha) const {
 // when the point is optimal. A soft row's multiplier is its own residual.
 int HlspWorkspace::worst_multiplier() {
   const HlspLevel& lv = problem_->level(level_);
-  const int d = free_;
   const int h = num_hard_rank_;
   // Gradient of ½‖residuals‖² + ½ρ²‖x − x_start‖².
   // Multipliers below dual_tolerance times the gradient the data can produce (‖row‖ times the
@@ -759,8 +797,7 @@ int HlspWorkspace::worst_multiplier() {
     }
   }
   if (h == 0) return worst;
-  detail::gemv_transposed(n, d, basis_.data(), basis_.outerStride(), g_.data(), gz_.data());
-  detail::apply_qt(hard_qr_, d, h, hard_tau_.data(), gz_.head(d), work_.data());
+  detail::gemv_transposed(n, h, rotated_.data(), rotated_.outerStride(), g_.data(), gz_.data());
   auto lambda = gz_.head(h);
   lambda = -lambda;
   detail::solve_upper(hard_qr_.data(), hard_qr_.outerStride(), h, lambda.data());

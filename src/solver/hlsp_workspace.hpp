@@ -42,6 +42,7 @@ class HlspWorkspace {
   void activate_violated_soft();
   void factorize();
   bool project_hard_row(int id, int r, double tolerance);
+  void remove_hard_row(int j);
   bool append_hard_row(int id);
   void compute_step();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
