@@ -451,7 +451,7 @@ bool HlspWorkspace::solve_level(int k) {
             factor_valid_ = false;
             hard_valid_ = false;
           }
-        } else {
+        } else if (!ls_insert_soft(blocking)) {
           factor_valid_ = false;
         }
         if (--iterations_left_ <= 0) return false;
@@ -462,17 +462,20 @@ bool HlspWorkspace::solve_level(int k) {
     at_minimiser = false;
     const int release = worst_multiplier();
     if (release < 0) return true;
+    bool updated = false;  // the factorisation was updated in place
     if (row_level_[release] < k) {
       int j = 0;
       while (active_hard_[j] != release) ++j;
       if (hard_valid_ && num_active_hard_ == num_hard_rank_) {
         remove_hard_row(j);  // O(h·(h + n)) instead of a refactorisation
+        updated = ls_prepend_free_column();
       } else {
         for (; j + 1 < num_active_hard_; ++j) active_hard_[j] = active_hard_[j + 1];
         --num_active_hard_;
         hard_valid_ = false;
       }
     }
+    const signed char old_side = side_[release];
     side_[release] = 0;
     if (row_level_[release] == k) {
       // A soft row pulled inside its interval at one side may lie beyond the other (a warm set
@@ -485,8 +488,10 @@ bool HlspWorkspace::solve_level(int k) {
       } else if (value < row_lower_(release) - tol) {
         side_[release] = -1;
       }
+      // A change of side keeps the row (only its target moves); a release removes it.
+      updated = side_[release] != 0 || ls_remove_soft(release, old_side);
     }
-    factor_valid_ = false;
+    if (!updated) factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
   }
 }
@@ -655,6 +660,98 @@ bool HlspWorkspace::append_hard_row(int id) {
     ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, new_cols), ls_tau_.data(), ls_perm_.data(),
                                   ls_weight_.data(), ls_tolerance_, work);
   }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// In-place updates of the least-squares part. ls_copy_ holds the level's rows in the free
+// coordinates (equalities, then the active soft rows in soft_ids_ order, then the damping
+// block); a change of one row or one free column edits it and refactorises from it, which saves
+// projecting every row again (O(m n f)).
+
+int HlspWorkspace::soft_position(int id) const {
+  int p = problem_->level(level_).num_equalities();
+  for (int j = 0; j < num_soft_ && soft_ids_[j] != id; ++j) p += side_[soft_ids_[j]] != 0 ? 1 : 0;
+  return p;
+}
+
+void HlspWorkspace::refactor_least_squares(int data_rows) {
+  const int free_cols = free_ - num_hard_rank_;
+  const HlspLevel& lv = problem_->level(level_);
+  double max_norm = damping_;
+  for (int i = 0; i < lv.num_equalities(); ++i) max_norm = std::max(max_norm, eq_norm_(i));
+  for (int j = 0; j < num_soft_; ++j) {
+    if (side_[soft_ids_[j]] != 0) max_norm = std::max(max_norm, row_norm_(soft_ids_[j]));
+  }
+  int m = data_rows;
+  if (damping_ > 0.0) {
+    ls_copy_.block(m, 0, free_cols, free_cols).setIdentity();
+    ls_copy_.block(m, 0, free_cols, free_cols) *= damping_;
+    m += free_cols;
+  }
+  ls_rows_ = m;
+  ls_rank_ = 0;
+  ls_tolerance_ = settings_->rank_tolerance * max_norm;
+  if (m > 0) {
+    ls_.topLeftCorner(m, free_cols) = ls_copy_.topLeftCorner(m, free_cols);
+    ls_weight_.head(free_cols).setOnes();
+    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
+                                  ls_weight_.data(), ls_tolerance_, work_.data());
+  }
+  factor_valid_ = true;
+}
+
+// Soft row `id` (its side just set) joins the least-squares rows.
+bool HlspWorkspace::ls_insert_soft(int id) {
+  const int free_cols = free_ - num_hard_rank_;
+  if (!factor_valid_ || free_cols == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? free_cols : 0);
+  const int p = soft_position(id);
+  for (int c = 0; c < free_cols; ++c) {
+    double* col = ls_copy_.col(c).data();
+    for (int i = data_rows; i > p; --i) col[i] = col[i - 1];
+  }
+  row_project(id, rotated_, num_hard_rank_, free_cols, ls_copy_.data() + p,
+              static_cast<int>(ls_copy_.outerStride()));
+  refactor_least_squares(data_rows + 1);
+  return true;
+}
+
+// Soft row `id`, which was in the working set on `old_side`, leaves the least-squares rows.
+bool HlspWorkspace::ls_remove_soft(int id, signed char old_side) {
+  const int free_cols = free_ - num_hard_rank_;
+  if (!factor_valid_ || free_cols == 0 || old_side == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? free_cols : 0);
+  const int p = soft_position(id);
+  for (int c = 0; c < free_cols; ++c) {
+    double* col = ls_copy_.col(c).data();
+    for (int i = p; i + 1 < data_rows; ++i) col[i] = col[i + 1];
+  }
+  refactor_least_squares(data_rows - 1);
+  return true;
+}
+
+// After remove_hard_row: the rotated column at num_hard_rank_ became the first free one.
+bool HlspWorkspace::ls_prepend_free_column() {
+  const int free_cols = free_ - num_hard_rank_;
+  const int old_cols = free_cols - 1;
+  if (!factor_valid_ || old_cols == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? old_cols : 0);
+  for (int c = free_cols - 1; c > 0; --c) {
+    ls_copy_.col(c).head(data_rows) = ls_copy_.col(c - 1).head(data_rows);
+  }
+  const HlspLevel& lv = problem_->level(level_);
+  const int ne = lv.num_equalities();
+  const double* column = rotated_.col(num_hard_rank_).data();
+  double* out = ls_copy_.col(0).data();
+  for (int i = 0; i < ne; ++i) out[i] = 0.0;
+  detail::gemv_add(ne, num_variables_, 1.0, lv.A().data(), lv.A().outerStride(), column, out);
+  int m = ne;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] != 0) row_project(id, rotated_, num_hard_rank_, 1, out + m++, 1);
+  }
+  refactor_least_squares(data_rows);
   return true;
 }
 

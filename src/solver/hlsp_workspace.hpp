@@ -45,6 +45,11 @@ class HlspWorkspace {
   void remove_hard_row(int j);
   bool append_hard_row(int id);
   void compute_step();
+  int soft_position(int id) const;
+  void refactor_least_squares(int data_rows);
+  bool ls_insert_soft(int id);
+  bool ls_remove_soft(int id, signed char old_side);
+  bool ls_prepend_free_column();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
   int line_search(double& alpha) const;
   int worst_multiplier();
