@@ -501,7 +501,6 @@ bool HlspWorkspace::solve_level(int k) {
 void HlspWorkspace::factorize() {
   const HlspLevel& lv = problem_->level(level_);
   const int d = free_;
-  double* work = work_.data();
   const double rank_tol = settings_->rank_tolerance;
   // The hard part (and the rotated basis) only changes with the hard working set; a change of
   // soft rows refactorises the least-squares part alone.
@@ -529,38 +528,23 @@ void HlspWorkspace::factorize() {
   const int r = num_hard_rank_;
   const int free_cols = d - r;
   const int ne = lv.num_equalities();
-  double max_norm = damping_;
   int m = 0;
   if (free_cols > 0) {
     if (ne > 0) {
       detail::gemm(ne, num_variables_, free_cols, lv.A().data(), lv.A().outerStride(),
-                   rotated_.col(r).data(), rotated_.outerStride(), ls_.data(), ls_.outerStride());
-      for (int i = 0; i < ne; ++i) max_norm = std::max(max_norm, eq_norm_(i));
+                   rotated_.col(r).data(), rotated_.outerStride(), ls_copy_.data(),
+                   ls_copy_.outerStride());
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
       const int id = soft_ids_[j];
       if (side_[id] == 0) continue;
-      row_project(id, rotated_, r, free_cols, ls_.row(m).data(), static_cast<int>(ls_.rows()));
-      max_norm = std::max(max_norm, row_norm_(id));
+      row_project(id, rotated_, r, free_cols, ls_copy_.row(m).data(),
+                  static_cast<int>(ls_copy_.outerStride()));
       ++m;
     }
-    if (damping_ > 0.0) {
-      ls_.block(m, 0, free_cols, free_cols).setIdentity();
-      ls_.block(m, 0, free_cols, free_cols) *= damping_;
-      m += free_cols;
-    }
   }
-  ls_rows_ = m;
-  ls_rank_ = 0;
-  if (m > 0 && free_cols > 0) {
-    ls_copy_.topLeftCorner(m, free_cols) = ls_.topLeftCorner(m, free_cols);
-    ls_weight_.head(free_cols).setOnes();
-    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
-                                  ls_weight_.data(), rank_tol * max_norm, work);
-  }
-  ls_tolerance_ = rank_tol * max_norm;
-  factor_valid_ = true;
+  refactor_least_squares(m);
 }
 
 // Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
@@ -639,27 +623,13 @@ bool HlspWorkspace::append_hard_row(int id) {
   const int old_cols = d - r;
   const int new_cols = old_cols - 1;
   const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
-  int m = 0;
   if (new_cols > 0 && data_rows > 0) {
     detail::reflect_right(ls_copy_.data(), ls_copy_.outerStride(), data_rows, old_cols, essential,
                           hard_tau_(r), work);
     for (int j = 0; j < new_cols; ++j)
       ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
-    m = data_rows;
   }
-  if (new_cols > 0 && damping_ > 0.0) {
-    ls_copy_.block(m, 0, new_cols, new_cols).setIdentity();
-    ls_copy_.block(m, 0, new_cols, new_cols) *= damping_;
-    m += new_cols;
-  }
-  ls_rows_ = m;
-  ls_rank_ = 0;
-  if (m > 0) {
-    ls_.topLeftCorner(m, new_cols) = ls_copy_.topLeftCorner(m, new_cols);
-    ls_weight_.head(new_cols).setOnes();
-    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, new_cols), ls_tau_.data(), ls_perm_.data(),
-                                  ls_weight_.data(), ls_tolerance_, work);
-  }
+  refactor_least_squares(data_rows);
   return true;
 }
 
@@ -677,6 +647,7 @@ int HlspWorkspace::soft_position(int id) const {
 
 void HlspWorkspace::refactor_least_squares(int data_rows) {
   const int free_cols = free_ - num_hard_rank_;
+  if (free_cols == 0) data_rows = 0;
   const HlspLevel& lv = problem_->level(level_);
   double max_norm = damping_;
   for (int i = 0; i < lv.num_equalities(); ++i) max_norm = std::max(max_norm, eq_norm_(i));
@@ -684,7 +655,7 @@ void HlspWorkspace::refactor_least_squares(int data_rows) {
     if (side_[soft_ids_[j]] != 0) max_norm = std::max(max_norm, row_norm_(soft_ids_[j]));
   }
   int m = data_rows;
-  if (damping_ > 0.0) {
+  if (damping_ > 0.0 && free_cols > 0) {
     ls_copy_.block(m, 0, free_cols, free_cols).setIdentity();
     ls_copy_.block(m, 0, free_cols, free_cols) *= damping_;
     m += free_cols;
