@@ -3,13 +3,15 @@
 // choosing a kernel than computing; these loops vectorise on contiguous columns instead.
 #pragma once
 
+#include <Eigen/Core>
+
 namespace ahqp::solver::detail {
 
-/// Σ a[i]·b[i] over n contiguous entries.
+/// Σ a[i]·b[i] over n contiguous entries. Through Eigen's packet reduction: a plain loop cannot
+/// be vectorised without reassociating the sum (which the compiler may not do for doubles).
 inline double dot(const double* a, const double* b, int n) {
-  double s = 0.0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  if (n <= 0) return 0.0;
+  return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
 }
 
 /// Σ a[i·stride]·b[i]: a row of a column-major matrix against a contiguous vector.

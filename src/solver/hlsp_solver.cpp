@@ -74,6 +74,8 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   active_hard_.assign(rows + 1, 0);
   saved_ids_.assign(rows + 1, 0);
   saved_sides_.assign(rows + 1, 0);
+  kept_ids_.assign(rows + 1, 0);
+  kept_sides_.assign(rows + 1, 0);
   fixed_ids_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
 
   for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
@@ -368,12 +370,19 @@ bool HlspWorkspace::try_warm_jump(int k) {
     x_ = x_trial_;
     return true;
   }
-  // Back to the cold start: the rows active at the end of the previous level.
-  for (int j = 0; j < num_soft_; ++j) {
-    const int id = soft_ids_[j];
-    side_[id] = row_equal_[id] != 0 ? 1 : 0;
+  // Back to the level's starting point, which satisfies every hard row. Its working set may be
+  // any set of rows at their bound there: the rows active at the end of the previous level that
+  // the previous tick also kept (those it released would most likely be released again, one
+  // iteration each), and the soft rows of the previous tick (a soft row may be in the working
+  // set anywhere: its slack absorbs the difference). x is still the starting point.
+  int kept = 0;
+  for (int j = 0; j < saved_count; ++j) {
+    if (warm[saved_ids_[j]] == saved_sides_[j]) {
+      kept_ids_[kept] = saved_ids_[j];
+      kept_sides_[kept++] = saved_sides_[j];
+    }
   }
-  set_hard_active(saved_ids_.data(), saved_sides_.data(), saved_count);
+  set_hard_active(kept_ids_.data(), kept_sides_.data(), kept);
   return false;
 }
 
@@ -914,17 +923,20 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
   const int d = free_;
   if (count == 0 || d == 0) return;
   const HlspLevel& lv = problem_->level(level_);
+  // The equality rows come first (finish_level lists them in order): one product A Z for them,
+  // in the least-squares buffer that the finished level no longer needs.
+  int ne = 0;
+  while (ne < count && fixed_ids_[ne] == -1 - ne) ++ne;
+  if (ne > 0) {
+    detail::gemm(ne, num_variables_, d, lv.A().data(), lv.A().outerStride(), basis_.data(),
+                 basis_.outerStride(), ls_.data(), ls_.outerStride());
+  }
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
-    if (id < 0) {
-      const int i = -1 - id;
-      const auto A = lv.A();
+    if (c < ne) {
       double* out = fix_qr_.col(c).data();
-      for (int j = 0; j < d; ++j) {
-        out[j] = detail::dot_strided(A.data() + i, A.outerStride(), basis_.col(j).data(),
-                                     num_variables_);
-      }
-      const double norm = eq_norm_(i);
+      for (int j = 0; j < d; ++j) out[j] = ls_(c, j);
+      const double norm = eq_norm_(c);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
       row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);
