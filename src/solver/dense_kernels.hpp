@@ -36,14 +36,10 @@ inline void gemv_transposed(int m, int c, const double* A, long lda, const doubl
   for (int j = 0; j < c; ++j) y[j] = dot(A + j * lda, x, m);
 }
 
-/// out (m × c, ldo) = R (m × n, ldr) · B (n × c, ldb), all column-major.
-inline void gemm(int m, int n, int c, const double* R, long ldr, const double* B, long ldb,
-                 double* out, long ldo) {
-  for (int j = 0; j < c; ++j) {
-    double* o = out + j * ldo;
-    for (int i = 0; i < m; ++i) o[i] = 0.0;
-    gemv_add(m, n, 1.0, R, ldr, B + j * ldb, o);
-  }
+/// out[j·out_stride] = row · B[:, j] for the c columns of B (n × c, ldb, column-major).
+inline void project_row(const double* row, int n, const double* B, long ldb, int c, double* out,
+                        long out_stride) {
+  for (int j = 0; j < c; ++j) out[j * out_stride] = dot(row, B + j * ldb, n);
 }
 
 /// x ← (I − τ v vᵀ) x with v = [1; essential], x of length len (contiguous).

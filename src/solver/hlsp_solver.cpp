@@ -135,10 +135,8 @@ void HlspWorkspace::row_project(int id, const Eigen::MatrixXd& basis, int first_
     const double a = row_coefficient_(id);
     for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
   } else {
-    const double* row = dense_rows_.col(id).data();
-    for (int j = 0; j < columns; ++j) {
-      out[j * out_stride] = detail::dot(row, b + j * ldb, num_variables_);
-    }
+    detail::project_row(dense_rows_.col(id).data(), num_variables_, b, ldb, columns, out,
+                        out_stride);
   }
 }
 
@@ -539,10 +537,13 @@ void HlspWorkspace::factorize() {
   const int ne = lv.num_equalities();
   int m = 0;
   if (free_cols > 0) {
-    if (ne > 0) {
-      detail::gemm(ne, num_variables_, free_cols, lv.A().data(), lv.A().outerStride(),
-                   rotated_.col(r).data(), rotated_.outerStride(), ls_copy_.data(),
-                   ls_copy_.outerStride());
+    const auto A = lv.A();
+    double* row = work_.data();
+    for (int i = 0; i < ne; ++i) {
+      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
+      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+      detail::project_row(row, num_variables_, rotated_.col(r).data(), rotated_.outerStride(),
+                          free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
@@ -923,20 +924,17 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
   const int d = free_;
   if (count == 0 || d == 0) return;
   const HlspLevel& lv = problem_->level(level_);
-  // The equality rows come first (finish_level lists them in order): one product A Z for them,
-  // in the least-squares buffer that the finished level no longer needs.
-  int ne = 0;
-  while (ne < count && fixed_ids_[ne] == -1 - ne) ++ne;
-  if (ne > 0) {
-    detail::gemm(ne, num_variables_, d, lv.A().data(), lv.A().outerStride(), basis_.data(),
-                 basis_.outerStride(), ls_.data(), ls_.outerStride());
-  }
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
-    if (c < ne) {
-      double* out = fix_qr_.col(c).data();
-      for (int j = 0; j < d; ++j) out[j] = ls_(c, j);
-      const double norm = eq_norm_(c);
+    if (id < 0) {
+      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
+      const int i = -1 - id;
+      const auto A = lv.A();
+      double* row = work_.data();
+      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+      detail::project_row(row, num_variables_, basis_.data(), basis_.outerStride(), d,
+                          fix_qr_.col(c).data(), 1);
+      const double norm = eq_norm_(i);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
       row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);
