@@ -18,6 +18,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Multiplier noise floor, relative to the largest gradient the level's data can produce.
 constexpr double kRoundingMultiplier = 1e-14;
+// Rounds of "add the violated hard rows and jump again" a warm start may take.
+constexpr int kWarmRepairs = 3;
 
 int total_rows(const LevelCapacity& c) {
   return c.max_inequalities + c.max_bounds;
@@ -352,22 +354,37 @@ bool HlspWorkspace::try_warm_jump(int k) {
     const signed char s = warm[id];
     side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
   }
-  factor_valid_ = false;
-  hard_valid_ = false;
-  factorize();
-  compute_step();
-  x_trial_ = x_ + p_;
-  bool feasible = x_trial_.allFinite();
-  for (int j = 0; feasible && j < num_hard_; ++j) {
-    const int id = hard_ids_[j];
-    if (side_[id] != 0) continue;
-    const double v = row_violation(id, row_dot(id, x_trial_));
-    if (v > settings_->feasibility_tolerance * row_scale(id, x_scale_)) feasible = false;
+  // The minimiser of that working set; hard rows it violates join the set on the violated side
+  // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
+  // its working set at their bounds is a valid start: the multipliers then release what is wrong.
+  for (int attempt = 0; attempt < kWarmRepairs; ++attempt) {
+    factor_valid_ = false;
+    hard_valid_ = false;
+    factorize();
+    compute_step();
+    x_trial_ = x_ + p_;
+    if (!x_trial_.allFinite()) break;
+    int violated = 0;
+    for (int j = 0; j < num_hard_; ++j) {
+      const int id = hard_ids_[j];
+      if (side_[id] != 0) continue;
+      const double value = row_dot(id, x_trial_);
+      if (row_violation(id, value) > settings_->feasibility_tolerance * row_scale(id, x_scale_)) {
+        kept_ids_[violated] = id;
+        kept_sides_[violated++] = value > row_upper_(id) ? 1 : -1;
+      }
+    }
+    if (violated == 0) {
+      x_ = x_trial_;
+      return true;
+    }
+    for (int j = 0; j < violated; ++j) {
+      active_hard_[num_active_hard_++] = kept_ids_[j];
+      side_[kept_ids_[j]] = kept_sides_[j];
+    }
   }
-  if (feasible) {
-    x_ = x_trial_;
-    return true;
-  }
+  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
+  num_active_hard_ = 0;
   // Back to the level's starting point, which satisfies every hard row. Its working set may be
   // any set of rows at their bound there: the rows active at the end of the previous level that
   // the previous tick also kept (those it released would most likely be released again, one
