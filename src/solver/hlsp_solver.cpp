@@ -19,7 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Multiplier noise floor, relative to the largest gradient the level's data can produce.
 constexpr double kRoundingMultiplier = 1e-14;
 // Rounds of "add the violated hard rows and jump again" a warm start may take.
-constexpr int kWarmRepairs = 3;
+constexpr int kWarmRepairs = 8;
 
 int total_rows(const LevelCapacity& c) {
   return c.max_inequalities + c.max_bounds;
