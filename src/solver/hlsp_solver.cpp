@@ -1,6 +1,7 @@
 // Hierarchical active-set solver with a nullspace basis shared across levels (docs/solver.md).
 #include <ahqp/solver/hlsp_solver.hpp>
 
+#include "dense_kernels.hpp"
 #include "hlsp_workspace.hpp"
 #include "householder_qr.hpp"
 
@@ -17,6 +18,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Multiplier noise floor, relative to the largest gradient the level's data can produce.
 constexpr double kRoundingMultiplier = 1e-14;
+// Rounds of "add the violated hard rows and jump again" a warm start may take.
+constexpr int kWarmRepairs = 8;
 
 int total_rows(const LevelCapacity& c) {
   return c.max_inequalities + c.max_bounds;
@@ -34,11 +37,13 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   level_offset_.assign(static_cast<std::size_t>(max_levels_) + 1, 0);
   int largest_level = 0;
   int largest_ls = 0;
+  int largest_eq = 0;
   for (int k = 0; k < max_levels_; ++k) {
     const LevelCapacity& c = capacity.levels[static_cast<std::size_t>(k)];
     level_offset_[k + 1] = level_offset_[k] + total_rows(c);
     largest_level = std::max(largest_level, c.max_equalities + total_rows(c));
     largest_ls = std::max(largest_ls, c.max_equalities + total_rows(c) + n);
+    largest_eq = std::max(largest_eq, c.max_equalities);
   }
   total_rows_ = level_offset_[max_levels_];
   const auto rows = static_cast<std::size_t>(total_rows_);
@@ -60,6 +65,9 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   row_lower_.setZero(total_rows_);
   row_upper_.setZero(total_rows_);
   row_norm_.setOnes(total_rows_);
+  row_index_.assign(rows, -1);
+  row_coefficient_.setOnes(total_rows_);
+  dense_rows_.setZero(n, total_rows_);
   side_.assign(rows, 0);
   warm_side_.assign(rows * static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
   warm_valid_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
@@ -68,10 +76,14 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   active_hard_.assign(rows + 1, 0);
   saved_ids_.assign(rows + 1, 0);
   saved_sides_.assign(rows + 1, 0);
+  kept_ids_.assign(rows + 1, 0);
+  kept_sides_.assign(rows + 1, 0);
   fixed_ids_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
 
   for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
     v->setZero(n);
+  eq_norm_.setZero(largest_eq);
+  eq_residual_.setZero(largest_eq);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
   work_.setZero(3 * (largest_ls + largest_level + n) + 1);
@@ -111,33 +123,32 @@ bool HlspWorkspace::fits(const HlspProblem& problem) const {
 // Row access. A row id is a general row of C or a bound row of its level.
 
 double HlspWorkspace::row_dot(int id, const Eigen::VectorXd& v) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
-  if (row_is_bound_[id] != 0) return lv.bound_coefficient()(i) * v(lv.bound_index()(i));
-  return lv.C().row(i).dot(v);
+  const int index = row_index_[id];
+  if (index >= 0) return row_coefficient_(id) * v(index);
+  return detail::dot(dense_rows_.col(id).data(), v.data(), num_variables_);
 }
 
 void HlspWorkspace::row_project(int id, const Eigen::MatrixXd& basis, int first_column, int columns,
                                 double* out, int out_stride) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
-  Eigen::Map<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> target(out, columns,
-                                                                 Eigen::InnerStride<>(out_stride));
-  if (row_is_bound_[id] != 0) {
-    target =
-        lv.bound_coefficient()(i) * basis.row(lv.bound_index()(i)).segment(first_column, columns);
+  const long ldb = basis.outerStride();
+  const double* b = basis.data() + first_column * ldb;
+  const int index = row_index_[id];
+  if (index >= 0) {
+    const double a = row_coefficient_(id);
+    for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
   } else {
-    target.noalias() = lv.C().row(i) * basis.middleCols(first_column, columns);
+    detail::project_row(dense_rows_.col(id).data(), num_variables_, b, ldb, columns, out,
+                        out_stride);
   }
 }
 
 void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
-  const HlspLevel& lv = problem_->level(row_level_[id]);
-  const int i = row_local_[id];
-  if (row_is_bound_[id] != 0) {
-    v(lv.bound_index()(i)) += scale * lv.bound_coefficient()(i);
+  const int index = row_index_[id];
+  if (index >= 0) {
+    v(index) += scale * row_coefficient_(id);
   } else {
-    v.noalias() += scale * lv.C().row(i).transpose();
+    const double* row = dense_rows_.col(id).data();
+    for (int l = 0; l < num_variables_; ++l) v(l) += scale * row[l];
   }
 }
 
@@ -173,7 +184,14 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
       row_used_[id] = 1;
       row_lower_(id) = lv.lower()(i);
       row_upper_(id) = lv.upper()(i);
-      row_norm_(id) = std::max(lv.C().row(i).norm(), std::numeric_limits<double>::min());
+      row_index_[id] = -1;
+      // A contiguous copy: rows of the column-major C are strided.
+      double* row = dense_rows_.col(id).data();
+      const double* source = lv.C().data() + i;
+      const long stride = lv.C().outerStride();
+      for (int l = 0; l < n; ++l) row[l] = source[l * stride];
+      row_norm_(id) =
+          std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
     }
     for (int i = 0; i < lv.num_bounds(); ++i) {
       const int id = level_offset_[k] + c.max_inequalities + i;
@@ -183,6 +201,8 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
       row_used_[id] = 1;
       row_lower_(id) = lo;
       row_upper_(id) = up;
+      row_index_[id] = lv.bound_index()(i);
+      row_coefficient_(id) = a;
       row_norm_(id) = std::abs(a);
     }
   }
@@ -205,7 +225,9 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     const int before = iterations_left_;
+    restarted_cold_ = false;
     const bool complete = solve_level(k);
+    report.restarted_cold = restarted_cold_;
     report.iterations = before - iterations_left_;
     result.iterations += report.iterations;
     if (!x_.allFinite()) x_ = x_start_;  // defensive: never hand out NaN
@@ -222,7 +244,10 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     report.active_rows = level_active_rows(k);
     if (k >= solved) {
       report.rank = 0;
-      if (k > solved) report.iterations = 0;
+      if (k > solved) {
+        report.iterations = 0;
+        report.restarted_cold = false;
+      }
     }
   }
   result.x = x_;
@@ -231,9 +256,12 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
 double HlspWorkspace::level_violation(int k) const {
   const HlspLevel& lv = problem_->level(k);
   double sum = 0.0;
-  for (int i = 0; i < lv.num_equalities(); ++i) {
-    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
-    sum += r * r;
+  const int ne = lv.num_equalities();
+  if (ne > 0) {
+    double* r = eq_residual_.data();
+    for (int i = 0; i < ne; ++i) r[i] = -lv.b()(i);
+    detail::gemv_add(ne, num_variables_, 1.0, lv.A().data(), lv.A().outerStride(), x_.data(), r);
+    sum += detail::dot(r, r, ne);
   }
   const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
   auto add = [&](int id) {
@@ -259,7 +287,19 @@ int HlspWorkspace::level_active_rows(int k) const {
 
 void HlspWorkspace::prepare_level(int k) {
   level_ = k;
-  damping_ = problem_->level(k).damping;
+  const HlspLevel& lv = problem_->level(k);
+  damping_ = lv.damping;
+  {
+    const int ne = lv.num_equalities();
+    const auto A = lv.A();
+    double* norm = eq_norm_.data();
+    for (int i = 0; i < ne; ++i) norm[i] = 0.0;
+    for (int l = 0; l < num_variables_; ++l) {
+      const double* col = A.data() + l * A.outerStride();
+      for (int i = 0; i < ne; ++i) norm[i] += col[i] * col[i];
+    }
+    for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
+  }
   num_hard_ = 0;
   for (int id = 0; id < level_offset_[k]; ++id) {
     if (row_used_[id] != 0 && row_fixed_[id] == 0) hard_ids_[num_hard_++] = id;
@@ -296,7 +336,8 @@ bool HlspWorkspace::try_warm_jump(int k) {
     saved_ids_[j] = active_hard_[j];
     saved_sides_[j] = side_[active_hard_[j]];
   }
-  const int saved_count = num_active_hard_;
+  saved_count_ = num_active_hard_;
+  const int saved_count = saved_count_;
   for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
   num_active_hard_ = 0;
   for (int j = 0; j < num_hard_; ++j) {
@@ -313,29 +354,64 @@ bool HlspWorkspace::try_warm_jump(int k) {
     const signed char s = warm[id];
     side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
   }
-  factor_valid_ = false;
-  hard_valid_ = false;
-  factorize();
-  compute_step();
-  x_trial_ = x_ + p_;
-  bool feasible = x_trial_.allFinite();
-  for (int j = 0; feasible && j < num_hard_; ++j) {
-    const int id = hard_ids_[j];
-    if (side_[id] != 0) continue;
-    const double v = row_violation(id, row_dot(id, x_trial_));
-    if (v > settings_->feasibility_tolerance * row_scale(id, x_scale_)) feasible = false;
+  // The minimiser of that working set; hard rows it violates join the set on the violated side
+  // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
+  // its working set at their bounds is a valid start: the multipliers then release what is wrong.
+  for (int attempt = 0; attempt < kWarmRepairs; ++attempt) {
+    factor_valid_ = false;
+    hard_valid_ = false;
+    factorize();
+    compute_step();
+    x_trial_ = x_ + p_;
+    if (!x_trial_.allFinite()) break;
+    int violated = 0;
+    for (int j = 0; j < num_hard_; ++j) {
+      const int id = hard_ids_[j];
+      if (side_[id] != 0) continue;
+      const double value = row_dot(id, x_trial_);
+      if (row_violation(id, value) > settings_->feasibility_tolerance * row_scale(id, x_scale_)) {
+        kept_ids_[violated] = id;
+        kept_sides_[violated++] = value > row_upper_(id) ? 1 : -1;
+      }
+    }
+    if (violated == 0) {
+      x_ = x_trial_;
+      return true;
+    }
+    for (int j = 0; j < violated; ++j) {
+      active_hard_[num_active_hard_++] = kept_ids_[j];
+      side_[kept_ids_[j]] = kept_sides_[j];
+    }
   }
-  if (feasible) {
-    x_ = x_trial_;
-    return true;
+  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
+  num_active_hard_ = 0;
+  // Back to the level's starting point, which satisfies every hard row. Its working set may be
+  // any set of rows at their bound there: the rows active at the end of the previous level that
+  // the previous tick also kept (those it released would most likely be released again, one
+  // iteration each), and the soft rows of the previous tick (a soft row may be in the working
+  // set anywhere: its slack absorbs the difference). x is still the starting point.
+  int kept = 0;
+  for (int j = 0; j < saved_count; ++j) {
+    if (warm[saved_ids_[j]] == saved_sides_[j]) {
+      kept_ids_[kept] = saved_ids_[j];
+      kept_sides_[kept++] = saved_sides_[j];
+    }
   }
-  // Back to the cold start: the rows active at the end of the previous level.
+  set_hard_active(kept_ids_.data(), kept_sides_.data(), kept);
+  return false;
+}
+
+// Back to the level's cold start: its starting point, no soft row in the working set but the
+// equal-bound ones, and the hard rows active at the end of the previous level.
+void HlspWorkspace::restart_level_cold() {
+  x_ = x_start_;
   for (int j = 0; j < num_soft_; ++j) {
     const int id = soft_ids_[j];
     side_[id] = row_equal_[id] != 0 ? 1 : 0;
   }
-  set_hard_active(saved_ids_.data(), saved_sides_.data(), saved_count);
-  return false;
+  set_hard_active(saved_ids_.data(), saved_sides_.data(), saved_count_);
+  activate_violated_soft();
+  restarted_cold_ = true;
 }
 
 // A soft row outside its interval is put in the working set on that side: its slack absorbs the
@@ -363,10 +439,23 @@ bool HlspWorkspace::solve_level(int k) {
   if (num_soft_ == 0 && lv.num_equalities() == 0 && damping_ == 0.0) return true;  // empty level
   // After a successful jump x is the minimiser of the factorised working set already: go
   // straight to the multipliers unless a soft row had to join the set.
-  bool at_minimiser = settings_->warm_start && warm_valid_[k] != 0 && try_warm_jump(k);
+  const bool warm = settings_->warm_start && warm_valid_[k] != 0;
+  bool at_minimiser = warm && try_warm_jump(k);
   activate_violated_soft();
   at_minimiser = at_minimiser && factor_valid_;
+  // Anti-cycling: a warm-started level that has not settled after two changes per row it can
+  // change starts again cold, from the level's starting point and working set (a cold solve
+  // reaches the optimum from there; the global cap still bounds the whole solve).
+  const int warm_budget = warm ? settings_->warm_changes_per_row * (num_hard_ + num_soft_) + 2 : 0;
+  int level_changes = 0;
+  bool restarted = !warm;
   for (;;) {
+    if (!restarted && level_changes > warm_budget) {
+      restart_level_cold();
+      restarted = true;
+      at_minimiser = false;
+    }
+    ++level_changes;
     if (!at_minimiser) {
       if (!factor_valid_) factorize();
       compute_step();
@@ -386,7 +475,7 @@ bool HlspWorkspace::solve_level(int k) {
             factor_valid_ = false;
             hard_valid_ = false;
           }
-        } else {
+        } else if (!ls_insert_soft(blocking)) {
           factor_valid_ = false;
         }
         if (--iterations_left_ <= 0) return false;
@@ -397,16 +486,36 @@ bool HlspWorkspace::solve_level(int k) {
     at_minimiser = false;
     const int release = worst_multiplier();
     if (release < 0) return true;
+    bool updated = false;  // the factorisation was updated in place
     if (row_level_[release] < k) {
-      int w = 0;
-      for (int j = 0; j < num_active_hard_; ++j) {
-        if (active_hard_[j] != release) active_hard_[w++] = active_hard_[j];
+      int j = 0;
+      while (active_hard_[j] != release) ++j;
+      if (hard_valid_ && num_active_hard_ == num_hard_rank_) {
+        remove_hard_row(j);  // O(h·(h + n)) instead of a refactorisation
+        updated = ls_prepend_free_column();
+      } else {
+        for (; j + 1 < num_active_hard_; ++j) active_hard_[j] = active_hard_[j + 1];
+        --num_active_hard_;
+        hard_valid_ = false;
       }
-      num_active_hard_ = w;
     }
-    if (row_level_[release] < k) hard_valid_ = false;
+    const signed char old_side = side_[release];
     side_[release] = 0;
-    factor_valid_ = false;
+    if (row_level_[release] == k) {
+      // A soft row pulled inside its interval at one side may lie beyond the other (a warm set
+      // from another problem, or a narrow interval): it changes side instead of leaving, as an
+      // inactive soft row must lie inside its interval (its slack is zero there).
+      const double value = row_dot(release, x_);
+      const double tol = settings_->feasibility_tolerance * row_scale(release, x_scale_);
+      if (value > row_upper_(release) + tol) {
+        side_[release] = 1;
+      } else if (value < row_lower_(release) - tol) {
+        side_[release] = -1;
+      }
+      // A change of side keeps the row (only its target moves); a release removes it.
+      updated = side_[release] != 0 || ls_remove_soft(release, old_side);
+    }
+    if (!updated) factor_valid_ = false;
     if (--iterations_left_ <= 0) return false;
   }
 }
@@ -416,11 +525,11 @@ bool HlspWorkspace::solve_level(int k) {
 void HlspWorkspace::factorize() {
   const HlspLevel& lv = problem_->level(level_);
   const int d = free_;
-  double* work = work_.data();
   const double rank_tol = settings_->rank_tolerance;
   // The hard part (and the rotated basis) only changes with the hard working set; a change of
   // soft rows refactorises the least-squares part alone.
   if (!hard_valid_) {
+    rotated_.leftCols(d) = basis_.leftCols(d);
     int r = 0;
     int kept = 0;
     for (int j = 0; j < num_active_hard_; ++j) {
@@ -429,63 +538,99 @@ void HlspWorkspace::factorize() {
         side_[id] = 0;
         continue;
       }
-      row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-      auto col = hard_qr_.col(r).head(d);
-      if (side_[id] < 0) col = -col;
-      for (int i = 0; i < r; ++i) {
-        col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                        hard_tau_(i), work);
-      }
-      if (col.segment(r, d - r).norm() <= rank_tol * row_norm_(id)) {
+      if (!project_hard_row(id, r, rank_tol)) {
         side_[id] = 0;  // implied by the rows before it: it stays at its bound anyway
         continue;
       }
-      double beta = 0.0;
-      col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-      hard_qr_(r, r) = beta;
       active_hard_[kept++] = id;
       ++r;
     }
     num_active_hard_ = kept;
     num_hard_rank_ = r;
-    rotated_.leftCols(d) = basis_.leftCols(d);
-    detail::apply_q_right(hard_qr_, d, r, hard_tau_.data(), rotated_.leftCols(d), work);
     hard_valid_ = true;
   }
   const int r = num_hard_rank_;
   const int free_cols = d - r;
   const int ne = lv.num_equalities();
-  double max_norm = damping_;
   int m = 0;
   if (free_cols > 0) {
-    if (ne > 0) {
-      ls_.topLeftCorner(ne, free_cols).noalias() = lv.A() * rotated_.middleCols(r, free_cols);
-      for (int i = 0; i < ne; ++i) max_norm = std::max(max_norm, lv.A().row(i).norm());
+    const auto A = lv.A();
+    double* row = work_.data();
+    for (int i = 0; i < ne; ++i) {
+      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
+      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+      detail::project_row(row, num_variables_, rotated_.col(r).data(), rotated_.outerStride(),
+                          free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
       const int id = soft_ids_[j];
       if (side_[id] == 0) continue;
-      row_project(id, rotated_, r, free_cols, ls_.row(m).data(), static_cast<int>(ls_.rows()));
-      max_norm = std::max(max_norm, row_norm_(id));
+      row_project(id, rotated_, r, free_cols, ls_copy_.row(m).data(),
+                  static_cast<int>(ls_copy_.outerStride()));
       ++m;
     }
-    if (damping_ > 0.0) {
-      ls_.block(m, 0, free_cols, free_cols).setIdentity();
-      ls_.block(m, 0, free_cols, free_cols) *= damping_;
-      m += free_cols;
+  }
+  refactor_least_squares(m);
+}
+
+// Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
+// coordinates in the rotated basis give column r of R (entries above the diagonal), the rest one
+// Householder reflector (kept below the diagonal) that is applied to the free columns of the
+// rotated basis. False (nothing changed) when the row depends on the rows before it (what is
+// left is below `tolerance` of its norm).
+bool HlspWorkspace::project_hard_row(int id, int r, double tolerance) {
+  const int d = free_;
+  double* col = hard_qr_.col(r).data();
+  row_project(id, rotated_, 0, d, col, 1);
+  if (side_[id] < 0) {
+    for (int i = 0; i < d; ++i) col[i] = -col[i];
+  }
+  if (std::sqrt(detail::dot(col + r, col + r, d - r)) <= tolerance * row_norm_(id)) return false;
+  col[r] = detail::make_reflector(col + r, d - r, hard_tau_(r));
+  const long ldr = rotated_.outerStride();
+  detail::reflect_right(rotated_.data() + r * ldr, ldr, num_variables_, d - r, col + r + 1,
+                        hard_tau_(r), work_.data());
+  return true;
+}
+
+// Removes the hard row at position j of the factorisation: the columns of R after it shift left
+// (upper Hessenberg), Givens rotations on consecutive rows make R triangular again and turn the
+// same pairs of rotated columns; the last hard column becomes the first free one. O(h·(h + n)).
+void HlspWorkspace::remove_hard_row(int j) {
+  const int h = num_hard_rank_;
+  const int n = num_variables_;
+  for (int c = j; c + 1 < h; ++c) {
+    double* dst = hard_qr_.col(c).data();
+    const double* src = hard_qr_.col(c + 1).data();
+    for (int i = 0; i <= c + 1; ++i) dst[i] = src[i];
+    active_hard_[c] = active_hard_[c + 1];
+  }
+  for (int i = j; i + 1 < h; ++i) {
+    const double a = hard_qr_(i, i);
+    const double b = hard_qr_(i + 1, i);
+    const double r = std::hypot(a, b);
+    if (r == 0.0) continue;
+    const double cs = a / r;
+    const double sn = b / r;
+    for (int c = i; c + 1 < h; ++c) {
+      const double top = hard_qr_(i, c);
+      const double bottom = hard_qr_(i + 1, c);
+      hard_qr_(i, c) = cs * top + sn * bottom;
+      hard_qr_(i + 1, c) = -sn * top + cs * bottom;
+    }
+    hard_qr_(i + 1, i) = 0.0;
+    double* u = rotated_.col(i).data();
+    double* v = rotated_.col(i + 1).data();
+    for (int l = 0; l < n; ++l) {
+      const double x = u[l];
+      const double y = v[l];
+      u[l] = cs * x + sn * y;
+      v[l] = -sn * x + cs * y;
     }
   }
-  ls_rows_ = m;
-  ls_rank_ = 0;
-  if (m > 0 && free_cols > 0) {
-    ls_copy_.topLeftCorner(m, free_cols) = ls_.topLeftCorner(m, free_cols);
-    ls_weight_.head(free_cols).setOnes();
-    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
-                                  ls_weight_.data(), rank_tol * max_norm, work);
-  }
-  ls_tolerance_ = rank_tol * max_norm;
-  factor_valid_ = true;
+  num_hard_rank_ = h - 1;
+  num_active_hard_ = h - 1;
 }
 
 // Adds hard row `id` (its side already set) to a valid factorisation: one more reflector for
@@ -497,46 +642,114 @@ bool HlspWorkspace::append_hard_row(int id) {
   const int r = num_hard_rank_;
   if (r >= d || num_active_hard_ != r) return false;
   double* work = work_.data();
-  row_project(id, basis_, 0, d, hard_qr_.col(r).data(), 1);
-  auto col = hard_qr_.col(r).head(d);
-  if (side_[id] < 0) col = -col;
-  for (int i = 0; i < r; ++i) {
-    col.segment(i, d - i).applyHouseholderOnTheLeft(hard_qr_.col(i).segment(i + 1, d - i - 1),
-                                                    hard_tau_(i), work);
-  }
-  if (col.segment(r, d - r).norm() <= settings_->rank_tolerance * row_norm_(id)) return false;
-  double beta = 0.0;
-  col.segment(r, d - r).makeHouseholderInPlace(hard_tau_(r), beta);
-  hard_qr_(r, r) = beta;
-  const auto essential = hard_qr_.col(r).segment(r + 1, d - r - 1);
-  rotated_.middleCols(r, d - r).applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+  if (!project_hard_row(id, r, settings_->rank_tolerance)) return false;
+  const double* essential = hard_qr_.col(r).data() + r + 1;
   active_hard_[num_active_hard_++] = id;
   num_hard_rank_ = r + 1;
 
   const int old_cols = d - r;
   const int new_cols = old_cols - 1;
   const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
-  int m = 0;
   if (new_cols > 0 && data_rows > 0) {
-    auto G = ls_copy_.topLeftCorner(data_rows, old_cols);
-    G.applyHouseholderOnTheRight(essential, hard_tau_(r), work);
+    detail::reflect_right(ls_copy_.data(), ls_copy_.outerStride(), data_rows, old_cols, essential,
+                          hard_tau_(r), work);
     for (int j = 0; j < new_cols; ++j)
       ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
-    m = data_rows;
   }
-  if (new_cols > 0 && damping_ > 0.0) {
-    ls_copy_.block(m, 0, new_cols, new_cols).setIdentity();
-    ls_copy_.block(m, 0, new_cols, new_cols) *= damping_;
-    m += new_cols;
+  refactor_least_squares(data_rows);
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// In-place updates of the least-squares part. ls_copy_ holds the level's rows in the free
+// coordinates (equalities, then the active soft rows in soft_ids_ order, then the damping
+// block); a change of one row or one free column edits it and refactorises from it, which saves
+// projecting every row again (O(m n f)).
+
+int HlspWorkspace::soft_position(int id) const {
+  int p = problem_->level(level_).num_equalities();
+  for (int j = 0; j < num_soft_ && soft_ids_[j] != id; ++j) p += side_[soft_ids_[j]] != 0 ? 1 : 0;
+  return p;
+}
+
+void HlspWorkspace::refactor_least_squares(int data_rows) {
+  const int free_cols = free_ - num_hard_rank_;
+  if (free_cols == 0) data_rows = 0;
+  const HlspLevel& lv = problem_->level(level_);
+  double max_norm = damping_;
+  for (int i = 0; i < lv.num_equalities(); ++i) max_norm = std::max(max_norm, eq_norm_(i));
+  for (int j = 0; j < num_soft_; ++j) {
+    if (side_[soft_ids_[j]] != 0) max_norm = std::max(max_norm, row_norm_(soft_ids_[j]));
+  }
+  int m = data_rows;
+  if (damping_ > 0.0 && free_cols > 0) {
+    ls_copy_.block(m, 0, free_cols, free_cols).setIdentity();
+    ls_copy_.block(m, 0, free_cols, free_cols) *= damping_;
+    m += free_cols;
   }
   ls_rows_ = m;
   ls_rank_ = 0;
+  ls_tolerance_ = settings_->rank_tolerance * max_norm;
   if (m > 0) {
-    ls_.topLeftCorner(m, new_cols) = ls_copy_.topLeftCorner(m, new_cols);
-    ls_weight_.head(new_cols).setOnes();
-    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, new_cols), ls_tau_.data(), ls_perm_.data(),
-                                  ls_weight_.data(), ls_tolerance_, work);
+    ls_.topLeftCorner(m, free_cols) = ls_copy_.topLeftCorner(m, free_cols);
+    ls_weight_.head(free_cols).setOnes();
+    ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
+                                  ls_weight_.data(), ls_tolerance_, work_.data());
   }
+  factor_valid_ = true;
+}
+
+// Soft row `id` (its side just set) joins the least-squares rows.
+bool HlspWorkspace::ls_insert_soft(int id) {
+  const int free_cols = free_ - num_hard_rank_;
+  if (!factor_valid_ || free_cols == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? free_cols : 0);
+  const int p = soft_position(id);
+  for (int c = 0; c < free_cols; ++c) {
+    double* col = ls_copy_.col(c).data();
+    for (int i = data_rows; i > p; --i) col[i] = col[i - 1];
+  }
+  row_project(id, rotated_, num_hard_rank_, free_cols, ls_copy_.data() + p,
+              static_cast<int>(ls_copy_.outerStride()));
+  refactor_least_squares(data_rows + 1);
+  return true;
+}
+
+// Soft row `id`, which was in the working set on `old_side`, leaves the least-squares rows.
+bool HlspWorkspace::ls_remove_soft(int id, signed char old_side) {
+  const int free_cols = free_ - num_hard_rank_;
+  if (!factor_valid_ || free_cols == 0 || old_side == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? free_cols : 0);
+  const int p = soft_position(id);
+  for (int c = 0; c < free_cols; ++c) {
+    double* col = ls_copy_.col(c).data();
+    for (int i = p; i + 1 < data_rows; ++i) col[i] = col[i + 1];
+  }
+  refactor_least_squares(data_rows - 1);
+  return true;
+}
+
+// After remove_hard_row: the rotated column at num_hard_rank_ became the first free one.
+bool HlspWorkspace::ls_prepend_free_column() {
+  const int free_cols = free_ - num_hard_rank_;
+  const int old_cols = free_cols - 1;
+  if (!factor_valid_ || old_cols == 0) return false;
+  const int data_rows = ls_rows_ - (damping_ > 0.0 ? old_cols : 0);
+  for (int c = free_cols - 1; c > 0; --c) {
+    ls_copy_.col(c).head(data_rows) = ls_copy_.col(c - 1).head(data_rows);
+  }
+  const HlspLevel& lv = problem_->level(level_);
+  const int ne = lv.num_equalities();
+  const double* column = rotated_.col(num_hard_rank_).data();
+  double* out = ls_copy_.col(0).data();
+  for (int i = 0; i < ne; ++i) out[i] = 0.0;
+  detail::gemv_add(ne, num_variables_, 1.0, lv.A().data(), lv.A().outerStride(), column, out);
+  int m = ne;
+  for (int j = 0; j < num_soft_; ++j) {
+    const int id = soft_ids_[j];
+    if (side_[id] != 0) row_project(id, rotated_, num_hard_rank_, 1, out + m++, 1);
+  }
+  refactor_least_squares(data_rows);
   return true;
 }
 
@@ -545,9 +758,8 @@ void HlspWorkspace::solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z
   z.head(free_cols).setZero();
   if (ls_rank_ == 0) return;
   detail::apply_qt(ls_, ls_rows_, ls_rank_, ls_tau_.data(), rhs.head(ls_rows_), work_.data());
-  auto u = rhs.head(ls_rank_);
-  ls_.topLeftCorner(ls_rank_, ls_rank_).triangularView<Eigen::Upper>().solveInPlace(u);
-  for (int j = 0; j < ls_rank_; ++j) z(ls_perm_[j]) = u(j);
+  detail::solve_upper(ls_.data(), ls_.outerStride(), ls_rank_, rhs.data());
+  for (int j = 0; j < ls_rank_; ++j) z(ls_perm_[j]) = rhs(j);
 }
 
 // p_ ← the step from x_ to the minimiser of the level's objective on the working set.
@@ -564,7 +776,10 @@ void HlspWorkspace::compute_step() {
     for (int i = 0; i < j; ++i) t -= hard_qr_(i, j) * y_(i);
     y_(j) = t / hard_qr_(j, j);
   }
-  p0_.noalias() = rotated_.leftCols(h) * y_.head(h);
+  const int n = num_variables_;
+  const long ldr = rotated_.outerStride();
+  p0_.setZero();
+  detail::gemv_add(n, h, 1.0, rotated_.data(), ldr, y_.data(), p0_.data());
   xp_ = x_ + p0_;
   if (free_cols == 0 || ls_rows_ == 0) {
     p_ = p0_;
@@ -574,7 +789,7 @@ void HlspWorkspace::compute_step() {
   int m = 0;
   if (ne > 0) {
     rhs_.head(ne) = lv.b();
-    rhs_.head(ne).noalias() -= lv.A() * xp_;
+    detail::gemv_add(ne, n, -1.0, lv.A().data(), lv.A().outerStride(), xp_.data(), rhs_.data());
   }
   m = ne;
   for (int j = 0; j < num_soft_; ++j) {
@@ -584,18 +799,20 @@ void HlspWorkspace::compute_step() {
   }
   if (damping_ > 0.0) {
     g_ = xp_ - x_start_;
-    rhs_.segment(m, free_cols).noalias() =
-        -damping_ * (rotated_.middleCols(h, free_cols).transpose() * g_);
+    detail::gemv_transposed(n, free_cols, rotated_.data() + h * ldr, ldr, g_.data(),
+                            rhs_.data() + m);
+    rhs_.segment(m, free_cols) *= -damping_;
     m += free_cols;
   }
   res_.head(m) = rhs_.head(m);
   solve_least_squares(rhs_, z_);
   // One step of iterative refinement on the least-squares system.
-  res_.head(m).noalias() -= ls_copy_.topLeftCorner(m, free_cols) * z_.head(free_cols);
+  detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
+                   res_.data());
   solve_least_squares(res_, dz_);
   z_.head(free_cols) += dz_.head(free_cols);
   p_ = p0_;
-  p_.noalias() += rotated_.middleCols(h, free_cols) * z_.head(free_cols);
+  detail::gemv_add(n, free_cols, 1.0, rotated_.data() + h * ldr, ldr, z_.data(), p_.data());
 }
 
 // Largest step in [0, 1] along p_ keeping every inactive hard and soft row inside its interval;
@@ -627,20 +844,32 @@ int HlspWorkspace::line_search(double& alpha) const {
 // when the point is optimal. A soft row's multiplier is its own residual.
 int HlspWorkspace::worst_multiplier() {
   const HlspLevel& lv = problem_->level(level_);
-  const int d = free_;
   const int h = num_hard_rank_;
   // Gradient of ½‖residuals‖² + ½ρ²‖x − x_start‖².
   // Multipliers below dual_tolerance times the gradient the data can produce (‖row‖ times the
   // row's scale) are rounding noise, not a reason to release a row.
-  g_ = damping_ * damping_ * (x_ - x_start_);
-  double scale = damping_ * damping_ * x_scale_;
-  double force_scale = damping_ * damping_ * (x_ - x_start_).norm();
-  for (int i = 0; i < lv.num_equalities(); ++i) {
-    const double r = lv.A().row(i).dot(x_) - lv.b()(i);
-    g_.noalias() += r * lv.A().row(i).transpose();
-    const double norm = lv.A().row(i).norm();
-    scale = std::max(scale, norm * (norm * x_scale_ + std::abs(lv.b()(i))));
-    force_scale += std::abs(r) * norm;
+  const int n = num_variables_;
+  double scale = 0.0;
+  double force_scale = 0.0;
+  if (damping_ > 0.0) {
+    g_ = damping_ * damping_ * (x_ - x_start_);
+    scale = damping_ * damping_ * x_scale_;
+    force_scale = damping_ * damping_ * (x_ - x_start_).norm();
+  } else {
+    g_.setZero();
+  }
+  const int ne = lv.num_equalities();
+  if (ne > 0) {
+    const auto A = lv.A();
+    double* r = eq_residual_.data();
+    for (int i = 0; i < ne; ++i) r[i] = -lv.b()(i);
+    detail::gemv_add(ne, n, 1.0, A.data(), A.outerStride(), x_.data(), r);
+    for (int l = 0; l < n; ++l) g_(l) += detail::dot(A.data() + l * A.outerStride(), r, ne);
+    for (int i = 0; i < ne; ++i) {
+      const double norm = eq_norm_(i);
+      scale = std::max(scale, norm * (norm * x_scale_ + std::abs(lv.b()(i))));
+      force_scale += std::abs(r[i]) * norm;
+    }
   }
   for (int j = 0; j < num_soft_; ++j) {
     const int id = soft_ids_[j];
@@ -663,11 +892,10 @@ int HlspWorkspace::worst_multiplier() {
     }
   }
   if (h == 0) return worst;
-  gz_.head(d).noalias() = basis_.leftCols(d).transpose() * g_;
-  detail::apply_qt(hard_qr_, d, h, hard_tau_.data(), gz_.head(d), work_.data());
+  detail::gemv_transposed(n, h, rotated_.data(), rotated_.outerStride(), g_.data(), gz_.data());
   auto lambda = gz_.head(h);
   lambda = -lambda;
-  hard_qr_.topLeftCorner(h, h).triangularView<Eigen::Upper>().solveInPlace(lambda);
+  detail::solve_upper(hard_qr_.data(), hard_qr_.outerStride(), h, lambda.data());
   for (int j = 0; j < h; ++j) {
     const int id = active_hard_[j];
     if (row_equal_[id] != 0) continue;
@@ -716,9 +944,14 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
     if (id < 0) {
+      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
-      fix_qr_.col(c).head(d).noalias() = basis_.leftCols(d).transpose() * lv.A().row(i).transpose();
-      const double norm = lv.A().row(i).norm();
+      const auto A = lv.A();
+      double* row = work_.data();
+      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+      detail::project_row(row, num_variables_, basis_.data(), basis_.outerStride(), d,
+                          fix_qr_.col(c).data(), 1);
+      const double norm = eq_norm_(i);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
       row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);

@@ -38,10 +38,18 @@ class HlspWorkspace {
   void prepare_level(int k);
   void set_hard_active(const int* ids, const signed char* sides, int count);
   bool try_warm_jump(int k);
+  void restart_level_cold();
   void activate_violated_soft();
   void factorize();
+  bool project_hard_row(int id, int r, double tolerance);
+  void remove_hard_row(int j);
   bool append_hard_row(int id);
   void compute_step();
+  int soft_position(int id) const;
+  void refactor_least_squares(int data_rows);
+  bool ls_insert_soft(int id);
+  bool ls_remove_soft(int id, signed char old_side);
+  bool ls_prepend_free_column();
   void solve_least_squares(Eigen::VectorXd& rhs, Eigen::VectorXd& z);
   int line_search(double& alpha) const;
   int worst_multiplier();
@@ -68,6 +76,9 @@ class HlspWorkspace {
   std::vector<int> row_level_, row_local_;
   std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_;
   Eigen::VectorXd row_lower_, row_upper_, row_norm_;
+  std::vector<int> row_index_;          // a bound row's variable, -1 for a general row
+  Eigen::VectorXd row_coefficient_;     // a bound row's coefficient
+  Eigen::MatrixXd dense_rows_;          // n × rows: general row id in column id (contiguous)
   std::vector<signed char> side_;       // working set: 0 inactive, -1 at lower, +1 at upper
   std::vector<signed char> warm_side_;  // [level * total_rows_ + id] at the end of that level
   std::vector<unsigned char> warm_valid_;
@@ -79,11 +90,17 @@ class HlspWorkspace {
   int num_soft_ = 0;
   std::vector<int> active_hard_;  // working set among hard rows, in factorisation order
   int num_active_hard_ = 0;
-  std::vector<int> saved_ids_;
+  std::vector<int> saved_ids_;  // the hard working set at the start of the level
+  int saved_count_ = 0;
+  bool restarted_cold_ = false;  // the current level was restarted by the anti-cycling guard
   std::vector<signed char> saved_sides_;
+  std::vector<int> kept_ids_;  // scratch of try_warm_jump
+  std::vector<signed char> kept_sides_;
   std::vector<int> fixed_ids_;  // rows to fix at the end of a level (-1 - i: equality row i)
 
   // Geometry: x = point, columns 0..free_-1 of basis_ span the directions left by solved levels.
+  Eigen::VectorXd eq_norm_;              // of the current level's equality rows
+  mutable Eigen::VectorXd eq_residual_;  // scratch for A x − b
   Eigen::VectorXd x_, x_start_, x_trial_, p_, p0_, xp_, g_, gz_, y_, z_, dz_, rhs_, res_, work_;
   Eigen::MatrixXd basis_;  // n × n, orthonormal columns
   int free_ = 0;

@@ -1,0 +1,71 @@
+// Plain loops over column-major storage for the solver's small dense products (internal).
+// At the sizes of a control stack (n ≈ 10–30) Eigen's dynamic-size products spend more time
+// choosing a kernel than computing; these loops vectorise on contiguous columns instead.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace ahqp::solver::detail {
+
+/// Σ a[i]·b[i] over n contiguous entries. Through Eigen's packet reduction: a plain loop cannot
+/// be vectorised without reassociating the sum (which the compiler may not do for doubles).
+inline double dot(const double* a, const double* b, int n) {
+  if (n <= 0) return 0.0;
+  return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
+}
+
+/// Σ a[i·stride]·b[i]: a row of a column-major matrix against a contiguous vector.
+inline double dot_strided(const double* a, long stride, const double* b, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i * stride] * b[i];
+  return s;
+}
+
+/// y[0:m] += alpha · A x, A m × c column-major with leading dimension lda.
+inline void gemv_add(int m, int c, double alpha, const double* A, long lda, const double* x,
+                     double* y) {
+  for (int j = 0; j < c; ++j) {
+    const double s = alpha * x[j];
+    const double* col = A + j * lda;
+    for (int i = 0; i < m; ++i) y[i] += s * col[i];
+  }
+}
+
+/// y[0:c] = Aᵀ x, A m × c column-major with leading dimension lda.
+inline void gemv_transposed(int m, int c, const double* A, long lda, const double* x, double* y) {
+  for (int j = 0; j < c; ++j) y[j] = dot(A + j * lda, x, m);
+}
+
+/// out[j·out_stride] = row · B[:, j] for the c columns of B (n × c, ldb, column-major).
+inline void project_row(const double* row, int n, const double* B, long ldb, int c, double* out,
+                        long out_stride) {
+  for (int j = 0; j < c; ++j) out[j * out_stride] = dot(row, B + j * ldb, n);
+}
+
+/// x ← (I − τ v vᵀ) x with v = [1; essential], x of length len (contiguous).
+inline void reflect(const double* essential, double tau, double* x, int len) {
+  if (tau == 0.0) return;
+  const double s = tau * (x[0] + dot(essential, x + 1, len - 1));
+  x[0] -= s;
+  for (int i = 1; i < len; ++i) x[i] -= s * essential[i - 1];
+}
+
+/// Solves U u = rhs in place, U the leading r × r upper triangle of column-major storage.
+inline void solve_upper(const double* U, long ldu, int r, double* u) {
+  for (int j = r - 1; j >= 0; --j) {
+    const double* col = U + j * ldu;
+    u[j] /= col[j];
+    const double s = u[j];
+    for (int i = 0; i < j; ++i) u[i] -= s * col[i];
+  }
+}
+
+/// Solves Uᵀ u = rhs in place (forward substitution), U as in solve_upper.
+inline void solve_upper_transposed(const double* U, long ldu, int r, double* u) {
+  for (int j = 0; j < r; ++j) {
+    const double* col = U + j * ldu;
+    u[j] = (u[j] - dot(col, u, j)) / col[j];
+  }
+}
+
+}  // namespace ahqp::solver::detail
