@@ -1,8 +1,14 @@
 #include <ahqp/controller/compliance_supervisor.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ahqp::controller {
+namespace {
+
+constexpr double kRateTime = 0.1;  // s, the low-pass whose lag measures the rate of q − q_d
+
+}  // namespace
 
 std::string_view to_string(Behaviour behaviour) {
   return behaviour == Behaviour::kFree ? "free" : "constrained";
@@ -11,16 +17,44 @@ std::string_view to_string(Behaviour behaviour) {
 bool SupervisorSettings::valid() const {
   return std::isfinite(threshold) && std::isfinite(release) && release >= 0.0 &&
          release < threshold && std::isfinite(dwell_on) && dwell_on >= 0.0 &&
-         std::isfinite(dwell_off) && dwell_off >= 0.0;
+         std::isfinite(dwell_off) && dwell_off >= 0.0 && std::isfinite(offset_time) &&
+         offset_time >= 0.0 && std::isfinite(rest_rate) && rest_rate >= 0.0 &&
+         std::isfinite(offset_limit) && offset_limit >= 0.0;
 }
 
-ComplianceSupervisor::ComplianceSupervisor(const SupervisorSettings& settings, int max_events)
-    : settings_(settings), events_(static_cast<std::size_t>(max_events > 0 ? max_events : 1)) {}
+ComplianceSupervisor::ComplianceSupervisor(const SupervisorSettings& settings, int max_events,
+                                           int num_joints)
+    : settings_(settings),
+      events_(static_cast<std::size_t>(max_events > 0 ? max_events : 1)),
+      error_(Eigen::VectorXd::Zero(std::max(num_joints, 0))),
+      smooth_(Eigen::VectorXd::Zero(std::max(num_joints, 0))),
+      offset_(Eigen::VectorXd::Zero(std::max(num_joints, 0))) {}
 
 void ComplianceSupervisor::reset() {
   behaviour_ = Behaviour::kConstrained;
   above_time_ = 0.0;
   below_time_ = 0.0;
+  offset_.setZero();
+  smooth_.setZero();
+  deviation_ = 0.0;
+}
+
+bool ComplianceSupervisor::update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& q_d) {
+  error_ = q - q_d;
+  deviation_ = (error_ - offset_).cwiseAbs().maxCoeff();
+  // A first-order low-pass lags a ramp of rate r by r·T: the lag is the rate's measure.
+  smooth_ += std::min(1.0, dt / kRateTime) * (error_ - smooth_);
+  const bool at_rest = (error_ - smooth_).cwiseAbs().maxCoeff() < settings_.rest_rate * kRateTime;
+  // Learn the offset only at rest in the constrained behaviour: a push, a pull or a person's
+  // slowly growing force freezes it, so that they are judged against the offset from before.
+  if (settings_.offset_time > 0.0 && behaviour_ == Behaviour::kConstrained && at_rest &&
+      deviation_ < settings_.threshold) {
+    const double fraction = std::min(1.0, dt / settings_.offset_time);
+    offset_ += fraction * (error_ - offset_);
+    offset_ = offset_.cwiseMax(-settings_.offset_limit).cwiseMin(settings_.offset_limit);
+  }
+  return update(t, dt, deviation_);
 }
 
 const SwitchEvent& ComplianceSupervisor::event(int k) const {

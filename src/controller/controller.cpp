@@ -72,7 +72,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
       robot_data_(model),
       stack_(std::move(stack)),
       settings_(std::move(settings)),
-      supervisor_(settings_.supervisor) {
+      supervisor_(settings_.supervisor, 256, model.num_joints()) {
   const int n = model.num_joints();
   const tasks::VariableLayout layout = stack_.layout();
   if (layout.n != n || !layout.valid()) {
@@ -96,6 +96,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
     if (dynamic_cast<tasks::TargetTask*>(&stack_.task(id)) != nullptr) target_tasks_.push_back(id);
     if (dynamic_cast<tasks::YieldTask*>(&stack_.task(id)) != nullptr) yield_task_ = id;
   }
+  set_supervised_tasks(target_tasks_, yield_task_);
   data_.context = tasks::TickContext(layout);
   data_.context.dt = settings_.dt;
   data_.context.limits = &model.limits();
@@ -113,6 +114,11 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
 void Controller::set_supervised_tasks(std::vector<int> target_tasks, int yield_task) {
   target_tasks_ = std::move(target_tasks);
   yield_task_ = yield_task;
+  // Sized here, so that handing it the supervisor's offset at a switch does not allocate.
+  if (auto* yield =
+          yield_task_ >= 0 ? dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)) : nullptr) {
+    yield->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
+  }
 }
 
 const solver::HlspProblem& Controller::problem() const {
@@ -335,7 +341,7 @@ void Controller::integrate_references() {
 
 void Controller::supervise() {
   data_.e_q = (data_.context.q - data_.q_d).cwiseAbs().maxCoeff();
-  if (supervisor_.update(data_.t, settings_.dt, data_.e_q))
+  if (supervisor_.update(data_.t, settings_.dt, data_.context.q, data_.q_d))
     switch_behaviour(supervisor_.behaviour());
   data_.behaviour = supervisor_.behaviour();
 }
@@ -352,6 +358,9 @@ void Controller::switch_behaviour(Behaviour to) {
   }
   if (yield_task_ >= 0) {
     if (to == Behaviour::kFree) {
+      // q_d relaxes onto q less the static offset: the joints keep carrying the unmodelled load.
+      if (auto* yield = dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)))
+        yield->set_offset(supervisor_.offset());
       stack_.activate(yield_task_);
     } else {
       stack_.deactivate(yield_task_);

@@ -128,6 +128,42 @@ robot::Payload blend(const robot::Payload& a, const robot::Payload& b, double s)
   return p;
 }
 
+// The plant's true gravity torque at its current configuration (its own masses, perturbed or
+// not), for the arm's joints: the torque that holds the arm up, which τ deviation is measured
+// from. Its own mjData, so the plant's state is not touched; sized at setup.
+class TrueGravity {
+ public:
+  TrueGravity(const sim::MujocoPlant& plant, const std::vector<std::string>& joints)
+      : model_(plant.mj_model()), data_(mj_makeData(model_)), bias_(model_->nv) {
+    for (const std::string& name : joints) {
+      const int joint = mj_name2id(model_, mjOBJ_JOINT, name.c_str());
+      if (joint < 0) throw std::runtime_error("plant: no joint '" + name + "'");
+      dofs_.push_back(model_->jnt_dofadr[joint]);
+    }
+  }
+  TrueGravity(const TrueGravity&) = delete;
+  TrueGravity& operator=(const TrueGravity&) = delete;
+  ~TrueGravity() { mj_deleteData(data_); }
+
+  // g(q) of the plant's arm joints into `g` (n entries); allocation-free.
+  void compute(const sim::MujocoPlant& plant, Eigen::VectorXd& g) {
+    mju_copy(data_->qpos, plant.mj_data()->qpos, model_->nq);
+    mju_zero(data_->qvel, model_->nv);
+    mj_kinematics(model_, data_);
+    mj_comPos(model_, data_);
+    mj_comVel(model_, data_);
+    mj_rne(model_, data_, 0, bias_.data());
+    for (std::size_t i = 0; i < dofs_.size(); ++i)
+      g(static_cast<Eigen::Index>(i)) = bias_[dofs_[i]];
+  }
+
+ private:
+  const mjModel* model_;
+  mjData* data_;
+  std::vector<mjtNum> bias_;
+  std::vector<int> dofs_;
+};
+
 }  // namespace
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
@@ -215,6 +251,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (scenario.human) hand.emplace(*scenario.human);
   const sim::DisturbanceSchedule pushes(scenario.disturbances);
   const int tool = plant.add_point_load(scenario.tool_point);
+  TrueGravity true_gravity(plant, model.joint_names());
+  Eigen::VectorXd g_true = Eigen::VectorXd::Zero(n);
 
   std::vector<int> grasp_ids, grasp_bodies;
   for (const GraspEvent& g : scenario.grasps) {
@@ -335,7 +373,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.solve_us = data.solve_us;
     sample.status = status_text(data);
     result.log.samples.push_back(std::move(sample));
-    result.tau_dev.push_back((data.tau - data.context.g).cwiseAbs().maxCoeff());
+    true_gravity.compute(plant, g_true);
+    result.tau_dev.push_back((data.tau - g_true).cwiseAbs().maxCoeff());
     result.tool_position.push_back(p_tool);
     result.max_solve_us = std::max(result.max_solve_us, data.solve_us);
 

@@ -11,6 +11,7 @@ void YieldTask::write(const TickContext& context, TaskRows& rows) const {
   rows.A.setZero();
   rows.A.leftCols(context.layout.n).diagonal().setConstant(dt);
   rows.b = K_y_ * dt * (context.q - context.q_d_prev);
+  if (offset_.size() == rows.b.size()) rows.b -= K_y_ * dt * offset_;
 }
 
 }  // namespace ahqp::tasks

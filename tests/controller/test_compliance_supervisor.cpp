@@ -2,6 +2,9 @@
 #include <ahqp/controller/compliance_supervisor.hpp>
 
 #include <gtest/gtest.h>
+#include <Eigen/Core>
+
+#include <cmath>
 
 namespace ahqp::controller {
 namespace {
@@ -66,4 +69,60 @@ TEST(ComplianceSupervisor, RingKeepsTheNewestEvents) {
 }
 
 }  // namespace
+// The static offset: a constant q − q_d at rest (an unmodelled load) is learned with the time
+// constant offset_time, a push on top of it is judged against it, and a slowly growing pull is
+// not learned.
+TEST(ComplianceSupervisor, LearnsAStaticOffsetAtRestAndJudgesAPushAgainstIt) {
+  SupervisorSettings settings;
+  ComplianceSupervisor supervisor(settings, 16, 2);
+  const double dt = 1e-3;
+  const Eigen::Vector2d q_d = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d sag(0.8 * settings.threshold, -0.3 * settings.threshold);
+  double t = 0.0;
+  for (int k = 0; k < 5000; ++k) supervisor.update(t += dt, dt, sag, q_d);
+  // 5 offset time constants: within e^-5 (plus the 0.1 s it takes to count as at rest).
+  EXPECT_LT((supervisor.offset() - sag).cwiseAbs().maxCoeff(), 0.01 * settings.threshold);
+  EXPECT_LT(supervisor.deviation(), 0.01 * settings.threshold);
+  // A step of 0.6 threshold on top: without the offset 1.4 thresholds (would switch), against
+  // it 0.6: no switch however long, and the offset is not learned while it rises.
+  const Eigen::Vector2d pushed = sag + Eigen::Vector2d(0.6 * settings.threshold, 0.0);
+  const Eigen::Vector2d offset_before = supervisor.offset();
+  for (int k = 0; k < 50; ++k) EXPECT_FALSE(supervisor.update(t += dt, dt, pushed, q_d));
+  EXPECT_LT((supervisor.offset() - offset_before).norm(), 1e-3 * settings.threshold);
+  // A step of 1.5 thresholds on top of the offset switches after the dwell, and the offset stays.
+  const Eigen::Vector2d pulled = sag + Eigen::Vector2d(1.5 * settings.threshold, 0.0);
+  int switch_tick = -1;
+  for (int k = 0; k < 1000 && switch_tick < 0; ++k) {
+    if (supervisor.update(t += dt, dt, pulled, q_d)) switch_tick = k;
+  }
+  EXPECT_NEAR((switch_tick + 1) * dt, settings.dwell_on, 1.5 * dt);
+  EXPECT_LT((supervisor.offset() - offset_before).cwiseAbs().maxCoeff(), 0.05 * settings.threshold);
+}
+
+TEST(ComplianceSupervisor, ASlowRampIsNotLearnedAndTheOffsetIsCapped) {
+  SupervisorSettings settings;
+  ComplianceSupervisor supervisor(settings, 16, 1);
+  const double dt = 1e-3;
+  const Eigen::VectorXd q_d = Eigen::VectorXd::Zero(1);
+  Eigen::VectorXd q(1);
+  double t = 0.0;
+  // A ramp at 5 × rest_rate (a person's force growing): never at rest, so never learned, and it
+  // switches once it has been above the threshold for the dwell.
+  const double rate = 5.0 * settings.rest_rate;
+  int switch_tick = -1;
+  for (int k = 0; k < 20000 && switch_tick < 0; ++k) {
+    q(0) = rate * (k + 1) * dt;
+    if (supervisor.update(t += dt, dt, q, q_d)) switch_tick = k;
+    EXPECT_LT(std::abs(supervisor.offset()(0)), 1e-3 * settings.threshold);
+  }
+  EXPECT_NEAR((switch_tick + 1) * dt, settings.threshold / rate + settings.dwell_on, 2 * dt);
+  // A constant error larger than the cap, at rest from the start: learned up to the cap only.
+  supervisor.reset();
+  q(0) = 0.9 * settings.threshold;
+  settings.offset_limit = 0.25 * settings.threshold;
+  supervisor.settings() = settings;
+  for (int k = 0; k < 5000; ++k) supervisor.update(t += dt, dt, q, q_d);
+  EXPECT_NEAR(supervisor.offset()(0), settings.offset_limit, 1e-12);
+}
+
 }  // namespace ahqp::controller

@@ -19,24 +19,48 @@ target_link_libraries(test_scenario_run PRIVATE ahqp::scenario nlohmann_json::nl
 target_compile_definitions(test_scenario_run PRIVATE ${_scenario_test_definitions})
 gtest_discover_tests(test_scenario_run PROPERTIES TIMEOUT 300)
 
-# The command line: `ahqp check` passes an unedited log and flags one edited to break a limit.
+# A test that runs a CMake script against the command line: NAME SCRIPT SCENARIO WORK [-Dvar=...].
+function(ahqp_scenario_script_test name script scenario work)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DAHQP=$<TARGET_FILE:ahqp_cli> -DSCENARIO=${scenario}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${work} ${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+endfunction()
+
 if(TARGET ahqp_cli)
-  add_test(NAME scenario_cli_check
-           COMMAND ${CMAKE_COMMAND} -DAHQP=$<TARGET_FILE:ahqp_cli>
-                   -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/short_push.yaml
-                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_check
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
+  # The command line: `ahqp check` passes an unedited log and flags one edited to break a limit.
+  ahqp_scenario_script_test(scenario_cli_check check_cli.cmake
+                            ${CMAKE_CURRENT_SOURCE_DIR}/data/short_push.yaml cli_check)
   set_tests_properties(scenario_cli_check PROPERTIES TIMEOUT 300)
+
+  # Issue 6: same scenario and seed, two processes, identical log.csv (but for solve_us).
+  ahqp_scenario_script_test(scenario_cli_deterministic check_deterministic.cmake
+                            ${CMAKE_CURRENT_SOURCE_DIR}/data/short_push.yaml deterministic)
+  set_tests_properties(scenario_cli_deterministic PROPERTIES TIMEOUT 300)
 
   # The shipped scenarios at full length against the issue's thresholds (label `scenario`).
   foreach(name lift disturbance reach-box reach-interrupted box-filling)
     if(EXISTS "${AHQP_SOURCE_DIR}/scenarios/${name}.yaml")
-      add_test(NAME scenario_full_${name}
-               COMMAND ${CMAKE_COMMAND} -DAHQP=$<TARGET_FILE:ahqp_cli> -DNAME=${name}
-                       -DSCENARIO=${AHQP_SOURCE_DIR}/scenarios/${name}.yaml
-                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/full_${name}
-                       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_thresholds.cmake)
+      ahqp_scenario_script_test(scenario_full_${name} check_thresholds.cmake
+                                ${AHQP_SOURCE_DIR}/scenarios/${name}.yaml full_${name}
+                                -DNAME=${name})
       set_tests_properties(scenario_full_${name} PROPERTIES LABELS scenario TIMEOUT 600)
     endif()
+  endforeach()
+
+  # Issue 6: lift and disturbance meet the same figures with the identified joint friction and
+  # link masses off by ±20 % (all lighter, all heavier, alternating).
+  set(_mass_light "0.8, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8")
+  set(_mass_heavy "1.2, 1.2, 1.2, 1.2, 1.2, 1.2, 1.2")
+  set(_mass_mixed "1.2, 0.8, 1.2, 0.8, 1.2, 0.8, 1.2")
+  foreach(name lift disturbance)
+    foreach(variant light heavy mixed)
+      set(_test scenario_perturbed_${name}_${variant}_friction)
+      ahqp_scenario_script_test(${_test} check_thresholds.cmake
+                                ${AHQP_SOURCE_DIR}/scenarios/${name}.yaml
+                                perturbed_${name}_${variant} -DNAME=${name}
+                                "-DMASS_SCALE=${_mass_${variant}}" -DFRICTION=ON)
+      set_tests_properties(${_test} PROPERTIES LABELS scenario TIMEOUT 600)
+    endforeach()
   endforeach()
 endif()

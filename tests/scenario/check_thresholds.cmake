@@ -1,13 +1,36 @@
 # Runs a shipped scenario at full length (with its baseline) and checks metrics.json against the
-# thresholds of issue 5. NAME selects the scenario's thresholds.
+# thresholds of issue 5. NAME selects the scenario's thresholds. With MASS_SCALE (the 7 link mass
+# factors, comma-separated) and/or FRICTION (ON: the identified joint friction), the scenario is
+# first copied into WORK with those plant perturbations added (issue 6: the figures hold with
+# ±20 % link masses and friction) and its relative paths made absolute.
 file(REMOVE_RECURSE "${WORK}")
-execute_process(COMMAND "${AHQP}" run "${SCENARIO}" --out "${WORK}" --baseline RESULT_VARIABLE rc
+file(MAKE_DIRECTORY "${WORK}")
+set(run_file "${SCENARIO}")
+if(DEFINED MASS_SCALE OR FRICTION)
+  file(READ "${SCENARIO}" text)
+  get_filename_component(dir "${SCENARIO}" DIRECTORY)
+  string(REPLACE ": ../" ": ${dir}/../" text "${text}")
+  set(perturbation "")
+  if(FRICTION)
+    string(APPEND perturbation "  gaz_friction: true\n")
+  endif()
+  if(DEFINED MASS_SCALE)
+    string(APPEND perturbation "  link_mass_scale: [${MASS_SCALE}]\n")
+  endif()
+  string(REGEX REPLACE "\nplant:\n" "\nplant:\n${perturbation}" perturbed "${text}")
+  if(perturbed STREQUAL text)
+    message(FATAL_ERROR "${SCENARIO}: no 'plant:' section to perturb")
+  endif()
+  set(run_file "${WORK}/${NAME}-perturbed.yaml")
+  file(WRITE "${run_file}" "${perturbed}")
+endif()
+execute_process(COMMAND "${AHQP}" run "${run_file}" --out "${WORK}/out" --baseline RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "ahqp run failed (${rc}): ${err}")
 endif()
-file(READ "${WORK}/metrics.json" metrics)
+file(READ "${WORK}/out/metrics.json" metrics)
 set(failures "")
 
 function(expect key op bound)

@@ -1,6 +1,9 @@
 // The compliance supervisor: switches between the constrained and the free behaviour from the
-// joint error e_q = ‖q − q_d‖∞ with a threshold, a hysteresis and dwell times (Section V-A).
+// joint error e_q = ‖q − q_d‖∞ with a threshold, a hysteresis and dwell times (Section V-A), judged
+// against the static offset that an unmodelled load or friction holds at rest.
 #pragma once
+
+#include <Eigen/Core>
 
 #include <string_view>
 #include <vector>
@@ -21,7 +24,16 @@ struct SupervisorSettings {
   double release = 0.004;    ///< rad (< threshold): e_q below this for dwell_off → constrained
   double dwell_on = 0.25;    ///< s
   double dwell_off = 0.4;    ///< s
-  /// True when the thresholds are finite, 0 ≤ release < threshold and the dwells ≥ 0.
+  /// s: time constant of the static-offset estimate o (the part of q − q_d that the joint springs
+  /// hold against an unmodelled load or friction), learned at rest in the constrained behaviour;
+  /// 0: no estimate (o = 0, e_q judged as it is).
+  double offset_time = 1.0;
+  /// rad/s: "at rest" means every |d(q − q_d)/dt| below this (from a 0.1 s low-pass) and the
+  /// deviation below the threshold.
+  double rest_rate = 0.002;
+  double offset_limit = 0.01;  ///< rad: |o_i| is capped at this
+  /// True when the thresholds are finite, 0 ≤ release < threshold, the dwells ≥ 0,
+  /// offset_time, rest_rate and offset_limit ≥ 0.
   bool valid() const;
 };
 
@@ -35,13 +47,28 @@ struct SwitchEvent {
 /// Holds the behaviour and the switch history (a ring of `max_events`, sized at construction).
 class ComplianceSupervisor {
  public:
-  explicit ComplianceSupervisor(const SupervisorSettings& settings = {}, int max_events = 256);
+  /// num_joints sizes the offset estimate (0: only the scalar update() is usable).
+  explicit ComplianceSupervisor(const SupervisorSettings& settings = {}, int max_events = 256,
+                                int num_joints = 0);
 
   /// Advances by dt with the tick's e_q at time t; returns true when the behaviour switched.
   /// Never allocates.
   bool update(double t, double dt, double e_q);
-  /// Back to constrained with the dwell timers cleared and the history kept.
+  /// Advances by dt with the measured q and the reference q_d (num_joints entries): the
+  /// deviation ‖(q − q_d) − o‖∞ from the static offset o drives the scalar update(), and o
+  /// follows q − q_d with time constant offset_time while the robot is at rest in the
+  /// constrained behaviour (q − q_d changes slower than rest_rate, the deviation is below the
+  /// threshold); o is frozen while q − q_d grows, during a dwell and in the free behaviour.
+  /// Never allocates.
+  bool update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+              const Eigen::Ref<const Eigen::VectorXd>& q_d);
+  /// Back to constrained with the dwell timers and the offset cleared and the history kept.
   void reset();
+
+  /// The static offset o of q − q_d (zero without update(t, dt, q, q_d)).
+  const Eigen::VectorXd& offset() const { return offset_; }
+  /// The last deviation ‖(q − q_d) − o‖∞ of update(t, dt, q, q_d).
+  double deviation() const { return deviation_; }
 
   Behaviour behaviour() const { return behaviour_; }
   /// Switches since construction (may exceed the ring's size; the oldest are overwritten).
@@ -60,6 +87,10 @@ class ComplianceSupervisor {
   double below_time_ = 0.0;  // time e_q has stayed below the release level
   std::vector<SwitchEvent> events_;
   int num_events_ = 0;
+  Eigen::VectorXd error_;   // q − q_d of the last tick
+  Eigen::VectorXd smooth_;  // q − q_d through a 0.1 s low-pass (its lag measures the rate)
+  Eigen::VectorXd offset_;  // the static offset o
+  double deviation_ = 0.0;
 };
 
 }  // namespace ahqp::controller
