@@ -32,11 +32,11 @@ Eigen::Matrix<double, 7, 1> pose_row(const Eigen::Isometry3d& X, Eigen::Vector4d
   return row;
 }
 
-std::string status_text(const controller::ControllerData& data) {
-  std::string text(to_string(data.status));
+// The log's status text, written into `text` (its capacity reserved at setup, so no allocation).
+void status_text(const controller::ControllerData& data, std::string& text) {
+  text.assign(to_string(data.status));
   if (data.saturated) text += "+tau_saturated";
   if (data.rate_limited) text += "+rate_limited";
-  return text;
 }
 
 // The contact figures of the box-filling scenario, from the plant's contacts of this tick.
@@ -251,7 +251,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (scenario.human) hand.emplace(*scenario.human);
   const sim::DisturbanceSchedule pushes(scenario.disturbances);
   const int tool = plant.add_point_load(scenario.tool_point);
-  TrueGravity true_gravity(plant, model.joint_names());
+  // τ deviation (from the true gravity) is a figure of the kinds where a person holds the tool.
+  std::optional<TrueGravity> true_gravity;
+  if (scenario.kind == ScenarioKind::kLift || scenario.kind == ScenarioKind::kReachInterrupted)
+    true_gravity.emplace(plant, model.joint_names());
   Eigen::VectorXd g_true = Eigen::VectorXd::Zero(n);
 
   std::vector<int> grasp_ids, grasp_bodies;
@@ -272,8 +275,15 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   const long ticks = std::max(1L, std::lround(scenario.duration / dt));
   result.log.num_joints = n;
-  result.log.samples.reserve(static_cast<std::size_t>(ticks));
-  result.tau_dev.reserve(static_cast<std::size_t>(ticks));
+  {
+    // Every row sized here, so that logging a tick copies into it without allocating.
+    analysis::RunLogSample blank;
+    blank.q = blank.dq = blank.q_d = blank.dq_d = blank.tau = Eigen::VectorXd::Zero(n);
+    blank.behaviour.reserve(16);
+    blank.status.reserve(64);
+    result.log.samples.assign(static_cast<std::size_t>(ticks), blank);
+  }
+  if (true_gravity) result.tau_dev.reserve(static_cast<std::size_t>(ticks));
   result.tool_position.reserve(static_cast<std::size_t>(ticks));
 
   std::size_t next_target = 0, next_grasp = 0;
@@ -304,8 +314,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   plant.read_state(state);
   controller.reset(state.q, state.dq);
   long progress_step = std::max(1L, ticks / 100);
+  long ticks_run = 0;
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
+    ticks_run = k + 1;
     // Scene and script events due at t.
     while (next_target < scenario.target_events.size() &&
            scenario.target_events[next_target].t <= t + 0.5 * dt) {
@@ -358,9 +370,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (hand) f_h = hand->force(t, p_tool, plant.point_velocity(tool));
     plant.set_point_force(tool, f_h + pushes.force(t));
 
-    analysis::RunLogSample sample;
+    analysis::RunLogSample& sample = result.log.samples[static_cast<std::size_t>(k)];
     sample.t = t;
-    sample.behaviour = std::string(to_string(data.behaviour));
+    sample.behaviour.assign(to_string(data.behaviour));
     sample.q = state.q;
     sample.dq = state.dq;
     sample.q_d = data.q_d;
@@ -371,10 +383,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.xdot_d = data.xdot_d;
     sample.f_h = f_h;
     sample.solve_us = data.solve_us;
-    sample.status = status_text(data);
-    result.log.samples.push_back(std::move(sample));
-    true_gravity.compute(plant, g_true);
-    result.tau_dev.push_back((data.tau - g_true).cwiseAbs().maxCoeff());
+    status_text(data, sample.status);
+    if (true_gravity) {
+      true_gravity->compute(plant, g_true);
+      result.tau_dev.push_back((data.tau - g_true).cwiseAbs().maxCoeff());
+    }
     result.tool_position.push_back(p_tool);
     result.max_solve_us = std::max(result.max_solve_us, data.solve_us);
 
@@ -409,6 +422,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.log.samples.resize(static_cast<std::size_t>(ticks_run));  // shorter after a plant fault
   for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
     if (!snapshot_done[i]) scene_state(scenario.snapshots[i].name, plant.time());
   }

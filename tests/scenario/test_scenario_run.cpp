@@ -40,7 +40,7 @@ TEST(ScenarioRun, CompletesWithOneRowPerTick) {
   for (std::size_t k = 1; k < run.log.samples.size(); ++k) {
     ASSERT_NEAR(run.log.samples[k].t - run.log.samples[k - 1].t, 1e-3, 1e-12);
   }
-  EXPECT_EQ(run.tau_dev.size(), run.log.samples.size());
+  EXPECT_TRUE(run.tau_dev.empty());  // a figure of lift and reach-interrupted only
 }
 
 TEST(ScenarioRun, LogFileHasTheContractColumns) {

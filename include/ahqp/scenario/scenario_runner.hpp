@@ -51,8 +51,9 @@ struct RunResult {
   analysis::RunLog log;
   robot::JointLimits limits;  ///< the controller model's limits (positions from the model)
   std::vector<controller::SwitchEvent> switches;
-  /// Per tick: ‖τ − g(q)‖∞ with g the plant's true gravity torque (its perturbed masses) at its
-  /// true q (N·m): the torque beyond holding the arm up.
+  /// Per tick, for the lift and reach-interrupted kinds (empty otherwise): ‖τ − g(q)‖∞ with g the
+  /// plant's true gravity torque (its perturbed masses) at its true q (N·m): the torque beyond
+  /// holding the arm up.
   std::vector<double> tau_dev;
   /// Per tick: the true (noise-free) position of the tool point in W, from the plant (m). The
   /// motion figures use it, so that measurement noise does not add to a path length.
