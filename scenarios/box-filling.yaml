@@ -7,7 +7,7 @@
 # behaviour sets the new equilibrium, the robot releases and retracts. Then it takes item 3 from
 # its pick pose beside the container and does the same. No contact trajectory is planned: every
 # target below is a waypoint of free space or a point beyond the wall (the push targets put the
-# held item's far side 5 mm past where the items, packed against the wall, would leave it).
+# held item's far side 50 mm past where the items, packed against the wall, would leave it).
 # Schema: docs/scenarios.md.
 name: box-filling
 kind: box-filling
@@ -45,14 +45,14 @@ target:
   position: [0.44, 0.0, 0.16]
 target_events:
   - {t: 4.0, position: [0.44, 0.0, 0.062]}     # lower item 2 into the container
-  - {t: 6.0, position: [0.615, 0.0, 0.062]}    # push towards a point beyond the wall
+  - {t: 6.0, position: [0.660, 0.0, 0.062]}    # push towards a point beyond the wall
   - {t: 11.0, position: [0.61, 0.0, 0.16]}     # retract
   - {t: 12.0, position: [0.55, 0.22, 0.16]}    # above item 3's pick pose
   - {t: 14.0, position: [0.55, 0.22, 0.052]}   # down to item 3
   - {t: 16.5, position: [0.55, 0.22, 0.16]}    # lift it
   - {t: 18.0, position: [0.44, 0.0, 0.16]}     # over the container
   - {t: 20.0, position: [0.44, 0.0, 0.062]}    # lower item 3
-  - {t: 22.0, position: [0.555, 0.0, 0.062]}   # push towards a point beyond the wall
+  - {t: 22.0, position: [0.600, 0.0, 0.062]}   # push towards a point beyond the wall
   - {t: 26.5, position: [0.55, 0.0, 0.16]}     # retract
 
 outputs:

@@ -18,10 +18,9 @@ plant:
 
 controller:
   box: {min: [0.2, -0.5, 0.05], max: [0.8, 0.5, 0.9]}
-  # A reach slow enough that its tracking error stays below the switching threshold, and half
-  # the joint velocity, acceleration and jerk limits as margin in the hard level (the reach's
-  # start then keeps the torque rate within its limit without the output rate limiter).
-  target: {max_linear_speed: 0.25}
+  # Half the joint velocity, acceleration and jerk limits as margin in the hard level: with the
+  # full limits the reach's start drives joint 1 to its acceleration limit and back, and the
+  # torque rate exceeds its limit for 4-9 ticks (the output rate limiter engages).
   joint_limits_scale: 0.5
 
 # The person's position (the minimum-distance objective (12)), in front of the robot.

@@ -14,7 +14,8 @@ plant:
 
 controller:
   box: {min: [0.2, -0.3, 0.15], max: [0.55, 0.3, 0.8]}
-  # As in lift.yaml: a moderate reach speed and half the joint limits as margin.
+  # Half the joint limits as margin (as in lift.yaml) and a moderate reach speed: at the default
+  # 0.5 m/s, x_d braking on the box's corner leaves the tool behind long enough to switch (1.3 s).
   target: {max_linear_speed: 0.25}
   joint_limits_scale: 0.5
 

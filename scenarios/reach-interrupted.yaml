@@ -15,8 +15,8 @@ plant:
 
 controller:
   box: {min: [0.2, -0.5, 0.05], max: [0.8, 0.5, 0.9]}
-  # As in lift.yaml: a reach slow enough not to switch by its own tracking error, and half the
-  # joint limits as margin.
+  # A slow reach, so that the person meets the tool part-way (the hand's first waypoint is where
+  # the tool is at 0.6 s at this speed), and half the joint limits as margin (lift.yaml).
   target: {max_linear_speed: 0.1}
   joint_limits_scale: 0.5
 
@@ -31,7 +31,7 @@ human:
   release_time: 8.5
   stiffness: 1500.0
   damping: 80.0
-  force_limit: 40.0
+  force_limit: 60.0
   relative: false
   waypoints:
     - {t: 0.6, p: [0.3618, 0.0, 0.4735]}

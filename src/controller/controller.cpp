@@ -349,6 +349,9 @@ void Controller::supervise() {
 void Controller::switch_behaviour(Behaviour to) {
   for (int id : target_tasks_) {
     if (to == Behaviour::kFree) {
+      // While it fades out, the target pulls x_d onto the tool where it is, not on towards a
+      // target the arm is blocked from (which would wind q_d up through the CLIK meanwhile).
+      static_cast<tasks::TargetTask&>(stack_.task(id)).reset_target(data_.context.X_Wa);
       stack_.deactivate(id);
     } else {
       // The new equilibrium is where x_d is now.

@@ -233,7 +233,7 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
   if (node["clik_gain"]) c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0);
   if (const YAML::Node t = node["target"]) {
     r.expect_map(t, "controller.target",
-                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time"});
+                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
     if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0);
     if (t["max_linear_speed"]) {
       c.target.max_linear_speed =
@@ -247,6 +247,8 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
       c.target.smoothing_time =
           r.number(t["smoothing_time"], "controller.target.smoothing_time", 0.0);
     }
+    if (t["max_lead"])
+      c.target.max_lead = r.number(t["max_lead"], "controller.target.max_lead", 0.0);
   }
   if (node["posture_gain"])
     c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0);

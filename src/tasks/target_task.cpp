@@ -50,6 +50,13 @@ void TargetTask::write(const TickContext& context, TaskRows& rows) const {
   Vector6d velocity;
   velocity.head<3>() = cap_norm(settings_.K_t * e.head<3>(), settings_.max_linear_speed);
   velocity.tail<3>() = cap_norm(settings_.K_t * e.tail<3>(), settings_.max_angular_speed);
+  const Eigen::Vector3d lead = context.X_Wd_prev.translation() - context.X_Wa.translation();
+  const double distance = lead.norm();
+  if (distance > settings_.max_lead) {
+    const Eigen::Vector3d away = lead / distance;
+    const double along = velocity.head<3>().dot(away);
+    if (along > 0.0) velocity.head<3>() -= along * away;
+  }
   rows.A.setZero();
   for (int r = 0; r < m; ++r) {
     rows.A(r, layout.xdot_offset() + r) = dt;

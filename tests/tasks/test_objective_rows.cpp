@@ -180,6 +180,59 @@ TEST(YieldTask, RowsRelaxTheJointReferenceTowardTheMeasuredJoints) {
   EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
 }
 
+TEST(YieldTask, RowsRelaxTheJointReferenceTowardTheMeasuredJointsLessTheOffset) {
+  std::mt19937 rng(19);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  const TickContext context = random_context(rng, layout, limits);
+  YieldTask task(4.0);
+  const Eigen::VectorXd offset = 0.01 * random_vector(rng, 7);
+  task.set_offset(offset);
+  RowBuffers rows(task, layout);
+  rows.write(task, context);
+  const Eigen::VectorXd chi = random_vector(rng, 13);
+  // q_d(t) − q_d(t−Δt) = K_y Δt (q_a − o − q_d(t−Δt)): the fixed point is q_d = q_a − o.
+  const Eigen::VectorXd expected =
+      context.dt * chi.head(7) - 4.0 * context.dt * (context.q - offset - context.q_d_prev);
+  EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
+}
+
+TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {
+  std::mt19937 rng(20);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  context.X_Wa = Eigen::Isometry3d::Identity();
+  context.X_Wd_prev = Eigen::Isometry3d::Identity();
+  TargetTaskSettings settings;
+  settings.smoothing_time = 0.0;
+  settings.max_linear_speed = kInf;
+  settings.max_lead = 0.001;
+  const auto requested = [&](const Eigen::Vector3d& target) {
+    Eigen::Isometry3d X_t = Eigen::Isometry3d::Identity();
+    X_t.translation() = target;
+    TargetTask task(X_t, settings);
+    RowBuffers rows(task, layout);
+    rows.write(task, context);
+    return Eigen::Vector3d(rows.b.head(3) / context.dt);
+  };
+  // Within the bound: the rows are (12) unchanged, K_t (x_t − x_d).
+  context.X_Wd_prev.translation() << 0.0005, 0.0, 0.0;
+  const Eigen::Vector3d target(0.1, 0.05, 0.0);
+  EXPECT_LT((requested(target) - settings.K_t * (target - Eigen::Vector3d(0.0005, 0, 0))).norm(),
+            1e-12);
+  // x_d 2 mm ahead of the tool along x, target further along x and to the side: the component
+  // along the lead is removed, the side component is kept.
+  context.X_Wd_prev.translation() << 0.002, 0.0, 0.0;
+  const Eigen::Vector3d v = requested(target);
+  const Eigen::Vector3d unbounded = settings.K_t * (target - Eigen::Vector3d(0.002, 0, 0));
+  EXPECT_NEAR(v.x(), 0.0, 1e-12);
+  EXPECT_NEAR(v.y(), unbounded.y(), 1e-12);
+  // A target back towards the tool: the motion reduces the lead and is kept as it is.
+  const Eigen::Vector3d back(-0.1, 0.0, 0.0);
+  EXPECT_LT((requested(back) - settings.K_t * (back - Eigen::Vector3d(0.002, 0, 0))).norm(), 1e-12);
+}
+
 TEST(RegularisationTask, RowsAreEquationElevenOnTheSelectedPart) {
   std::mt19937 rng(14);
   const robot::JointLimits limits = testing::panda_limits();

@@ -3,6 +3,8 @@
 
 #include <ahqp/tasks/task.hpp>
 
+#include <limits>
+
 namespace ahqp::tasks {
 
 struct TargetTaskSettings {
@@ -12,12 +14,19 @@ struct TargetTaskSettings {
   /// Time constant (s) of the first-order filter through which a changed target reaches the rows,
   /// so that set_target() never makes the requested ẋ_d jump; 0 applies a new target at once.
   double smoothing_time = 0.2;
+  /// m: largest lead of x_d over the tool x_a (linear part) that the task still increases; beyond
+  /// it the component of the requested ẋ_d that would increase ‖x_d − x_a‖ is removed (the rest,
+  /// and any motion back towards x_a, is kept). Blocked by a contact or a person, x_d then stops
+  /// within max_lead of the tool instead of running on to the target, so the CLIK (10) does not
+  /// wind q_d up at K_p ‖x_d − x_a‖ while the supervisor's dwell and fade pass. inf: no bound.
+  double max_lead = std::numeric_limits<double>::infinity();
 };
 
 /// Augmented layout only (0 rows in the classical one):
 ///   [0  I Δt] χ = Δt · sat(K_t (x_t ⊖ x_d(t−Δt)))           (m rows)
 /// where sat() caps the linear and angular parts at the maximum speeds, and x_t is the filtered
-/// target. The orientation rows (m = 6) use the rotation vector of R_t R_dᵀ.
+/// target; with a finite max_lead the linear part is then kept from increasing a lead of x_d over
+/// x_a beyond max_lead. The orientation rows (m = 6) use the rotation vector of R_t R_dᵀ.
 class TargetTask final : public Task {
  public:
   explicit TargetTask(const Eigen::Isometry3d& X_Wt = Eigen::Isometry3d::Identity(),
