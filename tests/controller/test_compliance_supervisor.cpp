@@ -78,9 +78,10 @@ TEST(ComplianceSupervisor, LearnsAStaticOffsetAtRestAndJudgesAPushAgainstIt) {
   const double dt = 1e-3;
   const Eigen::Vector2d q_d = Eigen::Vector2d::Zero();
   const Eigen::Vector2d sag(0.8 * settings.threshold, -0.3 * settings.threshold);
+  ASSERT_LE(settings.offset_time, 0.9);
   double t = 0.0;
   for (int k = 0; k < 5000; ++k) supervisor.update(t += dt, dt, sag, q_d);
-  // 5 offset time constants: within e^-5 (plus the 0.1 s it takes to count as at rest).
+  // 5 s, at least 5 offset time constants: within e^-5 (after the 0.1 s it takes to be at rest).
   EXPECT_LT((supervisor.offset() - sag).cwiseAbs().maxCoeff(), 0.01 * settings.threshold);
   EXPECT_LT(supervisor.deviation(), 0.01 * settings.threshold);
   // A step of 0.6 threshold on top: without the offset 1.4 thresholds (would switch), against

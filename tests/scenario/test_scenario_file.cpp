@@ -50,7 +50,9 @@ seed: 42
 controller:
   clik_gain: 12.5
   box: {min: [0.1, -0.4, 0.0], max: [0.9, 0.4, 1.0]}
-  supervisor: {threshold: 0.01, release: 0.004, dwell_on: 0.25}
+  supervisor: {threshold: 0.01, release: 0.004, dwell_on: 0.25, offset_time: 0.7, rest_rate: 0.003,
+               offset_limit: 0.02}
+  target: {max_lead: 0.004}
 target: {position: [0.5, 0.1, 0.3], orientation: [0, 1, 0, 0]}
 human:
   grasp_time: 1.0
@@ -74,6 +76,10 @@ outputs:
   EXPECT_DOUBLE_EQ(s.controller.cartesian.p_max.z(), 1.0);
   EXPECT_DOUBLE_EQ(s.controller.supervisor.threshold, 0.01);
   EXPECT_DOUBLE_EQ(s.controller.supervisor.dwell_on, 0.25);
+  EXPECT_DOUBLE_EQ(s.controller.supervisor.offset_time, 0.7);
+  EXPECT_DOUBLE_EQ(s.controller.supervisor.rest_rate, 0.003);
+  EXPECT_DOUBLE_EQ(s.controller.supervisor.offset_limit, 0.02);
+  EXPECT_DOUBLE_EQ(s.controller.target.max_lead, 0.004);
   ASSERT_TRUE(s.initial_target.has_value());
   EXPECT_DOUBLE_EQ(s.initial_target->position.y(), 0.1);
   ASSERT_TRUE(s.initial_target->orientation.has_value());

@@ -27,7 +27,7 @@ struct SupervisorSettings {
   /// s: time constant of the static-offset estimate o (the part of q − q_d that the joint springs
   /// hold against an unmodelled load or friction), learned at rest in the constrained behaviour;
   /// 0: no estimate (o = 0, e_q judged as it is).
-  double offset_time = 1.0;
+  double offset_time = 0.5;
   /// rad/s: "at rest" means every |d(q − q_d)/dt| below this (from a 0.1 s low-pass) and the
   /// deviation below the threshold.
   double rest_rate = 0.002;
