@@ -32,11 +32,11 @@ Eigen::Matrix<double, 7, 1> pose_row(const Eigen::Isometry3d& X, Eigen::Vector4d
   return row;
 }
 
-std::string status_text(const controller::ControllerData& data) {
-  std::string text(to_string(data.status));
+// The log's status text, written into `text` (its capacity reserved at setup, so no allocation).
+void status_text(const controller::ControllerData& data, std::string& text) {
+  text.assign(to_string(data.status));
   if (data.saturated) text += "+tau_saturated";
   if (data.rate_limited) text += "+rate_limited";
-  return text;
 }
 
 // The contact figures of the box-filling scenario, from the plant's contacts of this tick.
@@ -128,6 +128,42 @@ robot::Payload blend(const robot::Payload& a, const robot::Payload& b, double s)
   return p;
 }
 
+// The plant's true gravity torque at its current configuration (its own masses, perturbed or
+// not), for the arm's joints: the torque that holds the arm up, which τ deviation is measured
+// from. Its own mjData, so the plant's state is not touched; sized at setup.
+class TrueGravity {
+ public:
+  TrueGravity(const sim::MujocoPlant& plant, const std::vector<std::string>& joints)
+      : model_(plant.mj_model()), data_(mj_makeData(model_)), bias_(model_->nv) {
+    for (const std::string& name : joints) {
+      const int joint = mj_name2id(model_, mjOBJ_JOINT, name.c_str());
+      if (joint < 0) throw std::runtime_error("plant: no joint '" + name + "'");
+      dofs_.push_back(model_->jnt_dofadr[joint]);
+    }
+  }
+  TrueGravity(const TrueGravity&) = delete;
+  TrueGravity& operator=(const TrueGravity&) = delete;
+  ~TrueGravity() { mj_deleteData(data_); }
+
+  // g(q) of the plant's arm joints into `g` (n entries); allocation-free.
+  void compute(const sim::MujocoPlant& plant, Eigen::VectorXd& g) {
+    mju_copy(data_->qpos, plant.mj_data()->qpos, model_->nq);
+    mju_zero(data_->qvel, model_->nv);
+    mj_kinematics(model_, data_);
+    mj_comPos(model_, data_);
+    mj_comVel(model_, data_);
+    mj_rne(model_, data_, 0, bias_.data());
+    for (std::size_t i = 0; i < dofs_.size(); ++i)
+      g(static_cast<Eigen::Index>(i)) = bias_[dofs_[i]];
+  }
+
+ private:
+  const mjModel* model_;
+  mjData* data_;
+  std::vector<mjtNum> bias_;
+  std::vector<int> dofs_;
+};
+
 }  // namespace
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
@@ -215,6 +251,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (scenario.human) hand.emplace(*scenario.human);
   const sim::DisturbanceSchedule pushes(scenario.disturbances);
   const int tool = plant.add_point_load(scenario.tool_point);
+  // τ deviation (from the true gravity) is a figure of the kinds where a person holds the tool.
+  std::optional<TrueGravity> true_gravity;
+  if (scenario.kind == ScenarioKind::kLift || scenario.kind == ScenarioKind::kReachInterrupted)
+    true_gravity.emplace(plant, model.joint_names());
+  Eigen::VectorXd g_true = Eigen::VectorXd::Zero(n);
 
   std::vector<int> grasp_ids, grasp_bodies;
   for (const GraspEvent& g : scenario.grasps) {
@@ -234,8 +275,15 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   const long ticks = std::max(1L, std::lround(scenario.duration / dt));
   result.log.num_joints = n;
-  result.log.samples.reserve(static_cast<std::size_t>(ticks));
-  result.tau_dev.reserve(static_cast<std::size_t>(ticks));
+  {
+    // Every row sized here, so that logging a tick copies into it without allocating.
+    analysis::RunLogSample blank;
+    blank.q = blank.dq = blank.q_d = blank.dq_d = blank.tau = Eigen::VectorXd::Zero(n);
+    blank.behaviour.reserve(16);
+    blank.status.reserve(64);
+    result.log.samples.assign(static_cast<std::size_t>(ticks), blank);
+  }
+  if (true_gravity) result.tau_dev.reserve(static_cast<std::size_t>(ticks));
   result.tool_position.reserve(static_cast<std::size_t>(ticks));
 
   std::size_t next_target = 0, next_grasp = 0;
@@ -266,8 +314,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   plant.read_state(state);
   controller.reset(state.q, state.dq);
   long progress_step = std::max(1L, ticks / 100);
+  long ticks_run = 0;
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
+    ticks_run = k + 1;
     // Scene and script events due at t.
     while (next_target < scenario.target_events.size() &&
            scenario.target_events[next_target].t <= t + 0.5 * dt) {
@@ -320,9 +370,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (hand) f_h = hand->force(t, p_tool, plant.point_velocity(tool));
     plant.set_point_force(tool, f_h + pushes.force(t));
 
-    analysis::RunLogSample sample;
+    analysis::RunLogSample& sample = result.log.samples[static_cast<std::size_t>(k)];
     sample.t = t;
-    sample.behaviour = std::string(to_string(data.behaviour));
+    sample.behaviour.assign(to_string(data.behaviour));
     sample.q = state.q;
     sample.dq = state.dq;
     sample.q_d = data.q_d;
@@ -333,9 +383,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.xdot_d = data.xdot_d;
     sample.f_h = f_h;
     sample.solve_us = data.solve_us;
-    sample.status = status_text(data);
-    result.log.samples.push_back(std::move(sample));
-    result.tau_dev.push_back((data.tau - data.context.g).cwiseAbs().maxCoeff());
+    status_text(data, sample.status);
+    if (true_gravity) {
+      true_gravity->compute(plant, g_true);
+      result.tau_dev.push_back((data.tau - g_true).cwiseAbs().maxCoeff());
+    }
     result.tool_position.push_back(p_tool);
     result.max_solve_us = std::max(result.max_solve_us, data.solve_us);
 
@@ -370,6 +422,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.log.samples.resize(static_cast<std::size_t>(ticks_run));  // shorter after a plant fault
   for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
     if (!snapshot_done[i]) scene_state(scenario.snapshots[i].name, plant.time());
   }
