@@ -1,5 +1,5 @@
-// `ahqp run SCENARIO.yaml --out DIR [--baseline] [--seed S]`: runs a simulated scenario and writes
-// log.csv, metrics.json, the plots and the snapshots into DIR (DESIGN.md's contract).
+// `ahqp run SCENARIO.yaml --out DIR [--baseline] [--seed S] [--timing]`: runs a simulated scenario
+// and writes log.csv, metrics.json, the plots and the snapshots into DIR (DESIGN.md's contract).
 #include "command_registry.hpp"
 #include "scenario_command.hpp"
 
@@ -12,6 +12,7 @@ struct RunOptions {
   std::string out;
   bool baseline = false;
   std::optional<std::uint64_t> seed;
+  bool timing = false;
 };
 
 const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) {
@@ -22,9 +23,12 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
   command->add_flag("--baseline", options->baseline,
                     "Also run it with the supervisor off (fixed stiffness) for comparison");
   command->add_option("--seed", options->seed, "Seed (default: the scenario's)");
+  command->add_flag("--timing", options->timing,
+                    "Write each tick's measured solve time into log.csv's solve_us column (the log "
+                    "is then no longer bit-identical from run to run; without it the column is 0)");
   command->callback([options, &exit_code] {
     exit_code = ahqp::cli::run_scenario_command("ahqp run", options->scenario, options->out,
-                                                options->baseline, options->seed);
+                                                options->baseline, options->seed, options->timing);
   });
 });
 

@@ -21,7 +21,7 @@ namespace ahqp::cli {
 /// printed as one line prefixed by `command`.
 inline int run_scenario_command(const std::string& command, const std::filesystem::path& file,
                                 const std::filesystem::path& out_dir, bool baseline,
-                                std::optional<std::uint64_t> seed) {
+                                std::optional<std::uint64_t> seed, bool log_solve_time = false) {
   try {
     const scenario::Scenario s = scenario::load_scenario(file);
     const bool tty = isatty(STDERR_FILENO) != 0;
@@ -41,6 +41,7 @@ inline int run_scenario_command(const std::string& command, const std::filesyste
     };
     scenario::RunOptions options;
     options.seed = seed;
+    options.log_solve_time = log_solve_time;
     options.progress = progress_bar(s.name);
     const scenario::RunResult run = scenario::run_scenario(s, options);
     std::optional<scenario::RunResult> base;

@@ -382,7 +382,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.x_d = pose_row(data.X_Wd, hemisphere_d);
     sample.xdot_d = data.xdot_d;
     sample.f_h = f_h;
-    sample.solve_us = data.solve_us;
+    sample.solve_us = options.log_solve_time ? data.solve_us : 0.0;
     status_text(data, sample.status);
     if (true_gravity) {
       true_gravity->compute(plant, g_true);

@@ -77,7 +77,9 @@ TEST(FaultLatch, NonFiniteMeasurementLatchesOnItsTick) {
           if (k == 150) {
             EXPECT_EQ(status, controller::TickStatus::kNonFiniteMeasurement) << where;
           }
-          if (k > 150) EXPECT_EQ(status, controller::TickStatus::kSafeStateHeld) << where;
+          if (k > 150) {
+            EXPECT_EQ(status, controller::TickStatus::kSafeStateHeld) << where;
+          }
           ASSERT_TRUE(controller.data().tau.allFinite()) << where;
           robot.write_torque(state.t, controller.data().tau);
         }

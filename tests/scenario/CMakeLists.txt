@@ -33,7 +33,7 @@ if(TARGET ahqp_cli)
                             ${CMAKE_CURRENT_SOURCE_DIR}/data/short_push.yaml cli_check)
   set_tests_properties(scenario_cli_check PROPERTIES TIMEOUT 300)
 
-  # Issue 6: same scenario and seed, two processes, identical log.csv (but for solve_us).
+  # Issue 6: same scenario and seed, two processes, byte-identical log.csv.
   ahqp_scenario_script_test(scenario_cli_deterministic check_deterministic.cmake
                             ${CMAKE_CURRENT_SOURCE_DIR}/data/short_push.yaml deterministic)
   set_tests_properties(scenario_cli_deterministic PROPERTIES TIMEOUT 300)

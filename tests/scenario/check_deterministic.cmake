@@ -1,37 +1,25 @@
 # Issue 6: a run is deterministic. Runs SCENARIO twice through the command line, in two processes,
-# and requires the two log.csv files to be identical byte for byte in every column except
-# solve_us (measured wall-clock time); a third run with another seed must differ (the check can
-# fail).
+# and requires the two log.csv files to be identical byte for byte; a third run with another seed
+# must differ (so the check can fail), and a fourth with --timing must fill the solve_us column with
+# measured, positive times (the column that is 0 without it).
 file(REMOVE_RECURSE "${WORK}")
-foreach(run a b c)
+foreach(run a b c d)
   set(seed 7)
+  set(extra "")
   if(run STREQUAL "c")
     set(seed 8)
+  elseif(run STREQUAL "d")
+    set(extra "--timing")
   endif()
-  execute_process(COMMAND "${AHQP}" run "${SCENARIO}" --out "${WORK}/${run}" --seed ${seed}
+  execute_process(COMMAND "${AHQP}" run "${SCENARIO}" --out "${WORK}/${run}" --seed ${seed} ${extra}
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "ahqp run (${run}) failed (${rc}): ${err}")
   endif()
-  file(STRINGS "${WORK}/${run}/log.csv" lines_${run})
+  file(READ "${WORK}/${run}/log.csv" text_${run})
 endforeach()
 
-# The header names solve_us as the last but one column: drop it from every row.
-list(GET lines_a 0 header)
-if(NOT header MATCHES ",solve_us,status$")
-  message(FATAL_ERROR "log.csv header does not end with solve_us,status: ${header}")
-endif()
-function(strip_solve_us list_name out_name)
-  set(stripped "")
-  foreach(line IN LISTS ${list_name})
-    string(REGEX REPLACE ",[^,]*,([^,]*)$" ",\\1" line "${line}")
-    string(APPEND stripped "${line}\n")
-  endforeach()
-  set(${out_name} "${stripped}" PARENT_SCOPE)
-endfunction()
-strip_solve_us(lines_a text_a)
-strip_solve_us(lines_b text_b)
-strip_solve_us(lines_c text_c)
+file(STRINGS "${WORK}/a/log.csv" lines_a)
 list(LENGTH lines_a rows)
 if(rows LESS 100)
   message(FATAL_ERROR "log.csv has only ${rows} lines")
@@ -42,4 +30,23 @@ endif()
 if(text_a STREQUAL text_c)
   message(FATAL_ERROR "runs with seeds 7 and 8 gave the same log: the comparison cannot fail")
 endif()
-message(STATUS "${rows} lines identical except solve_us; another seed differs")
+
+# --timing: the header ends with solve_us,status and every data row has a positive solve time.
+list(GET lines_a 0 header)
+if(NOT header MATCHES ",solve_us,status$")
+  message(FATAL_ERROR "log.csv header does not end with solve_us,status: ${header}")
+endif()
+file(STRINGS "${WORK}/d/log.csv" lines_d)
+list(REMOVE_AT lines_d 0)
+set(timed 0)
+foreach(line IN LISTS lines_d)
+  string(REGEX MATCH ",([^,]*),[^,]*$" _ "${line}")
+  if(CMAKE_MATCH_1 GREATER 0)
+    math(EXPR timed "${timed} + 1")
+  endif()
+endforeach()
+list(LENGTH lines_d data_rows)
+if(NOT timed EQUAL data_rows)
+  message(FATAL_ERROR "with --timing only ${timed} of ${data_rows} rows have a positive solve_us")
+endif()
+message(STATUS "${rows} lines identical byte for byte; another seed differs; --timing fills solve_us")

@@ -91,13 +91,14 @@ TEST(ScenarioRun, SameSeedGivesIdenticalLogs) {
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
     const analysis::RunLogSample& x = a.samples[k];
     const analysis::RunLogSample& y = b.samples[k];
-    // Every logged quantity, bit for bit, except solve_us (a wall-clock time).
+    // Every logged quantity, bit for bit (solve_us is 0 without RunOptions::log_solve_time).
     ASSERT_EQ(x.t, y.t);
     ASSERT_EQ(x.behaviour, y.behaviour);
     ASSERT_TRUE(x.q == y.q && x.dq == y.dq && x.q_d == y.q_d && x.dq_d == y.dq_d) << k;
     ASSERT_TRUE(x.tau == y.tau && x.x_a == y.x_a && x.x_d == y.x_d && x.xdot_d == y.xdot_d) << k;
     ASSERT_TRUE(x.f_h == y.f_h) << k;
     ASSERT_EQ(x.status, y.status);
+    ASSERT_EQ(x.solve_us, y.solve_us);
   }
   // Another seed changes the noise, hence the log.
   scenario::RunOptions other;

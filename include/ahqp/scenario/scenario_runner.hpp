@@ -22,6 +22,10 @@ struct RunOptions {
   bool baseline = false;
   /// Replaces the scenario's seed (noise, mass perturbation, seeded placements).
   std::optional<std::uint64_t> seed;
+  /// Writes each tick's measured solve time (wall clock, µs) into the log's solve_us column. Off
+  /// by default, so that the same scenario and seed give a bit-identical log.csv (the column then
+  /// reads 0); RunResult::max_solve_us is measured either way.
+  bool log_solve_time = false;
   /// Called about every 1 % of the simulated time with the fraction done (0..1].
   std::function<void(double)> progress;
 };
