@@ -114,12 +114,19 @@ class Reader {
 
 void read_supervisor(const Reader& r, const YAML::Node& node, controller::SupervisorSettings& s) {
   r.require_map(node, "supervisor");
-  r.check_keys(node, "supervisor", {"enabled", "threshold", "release", "dwell_on", "dwell_off"});
+  r.check_keys(node, "supervisor",
+               {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
+                "rest_rate", "offset_limit"});
   if (node["enabled"]) s.enabled = r.boolean(node["enabled"], "supervisor.enabled");
   if (node["threshold"]) s.threshold = r.number(node["threshold"], "supervisor.threshold", 0.0);
   if (node["release"]) s.release = r.number(node["release"], "supervisor.release", 0.0);
   if (node["dwell_on"]) s.dwell_on = r.number(node["dwell_on"], "supervisor.dwell_on", 0.0);
   if (node["dwell_off"]) s.dwell_off = r.number(node["dwell_off"], "supervisor.dwell_off", 0.0);
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"offset_time", &s.offset_time},
+                                   {"rest_rate", &s.rest_rate},
+                                   {"offset_limit", &s.offset_limit}}) {
+    if (node[key]) *value = r.number(node[key], std::string("supervisor.") + key, 0.0);
+  }
   if (!s.valid()) r.fail(node, "supervisor", "expected 0 <= release < threshold");
 }
 
@@ -156,7 +163,8 @@ std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
     return std::make_shared<tasks::ClikTask>(K_p, name);
   }
   if (type == "target") {
-    common({"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time"});
+    common(
+        {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
     robot::RobotData data(model);
     robot::update(model, data, model.home(), Eigen::VectorXd::Zero(n));
     Eigen::Isometry3d X = robot::frame_pose(model, data, model.tool_frame());
@@ -166,6 +174,7 @@ std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
     s.max_linear_speed = get("max_linear_speed", s.max_linear_speed, 0.0);
     s.max_angular_speed = get("max_angular_speed", s.max_angular_speed, 0.0);
     s.smoothing_time = get("smoothing_time", s.smoothing_time, 0.0);
+    s.max_lead = get("max_lead", s.max_lead, 0.0);
     return std::make_shared<tasks::TargetTask>(X, s, name);
   }
   if (type == "yield") {

@@ -5,6 +5,7 @@
 #include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/io/controller_config.hpp>
 #include <ahqp/tasks/joint_limits_constraint.hpp>
+#include <ahqp/tasks/target_task.hpp>
 
 #include <gtest/gtest.h>
 
@@ -83,6 +84,21 @@ TEST(ControllerConfig, JointLimitKeysReachTheConstraint) {
       "  - {name: hard, tasks: [j]}\n");
   EXPECT_NE(bad.find("tasks[0].tracking_error_max: expected a number >= 0"), std::string::npos)
       << bad;
+}
+
+TEST(ControllerConfig, SupervisorOffsetAndTargetLeadKeysAreRead) {
+  const ControllerConfig config = parse_controller_config(
+      "supervisor: {offset_time: 0.8, rest_rate: 0.003, offset_limit: 0.005}\n"
+      "tasks:\n  - {name: t, type: target, max_lead: 0.002}\nlevels:\n  - {name: a, tasks: [t]}\n",
+      "s.yaml", panda());
+  EXPECT_EQ(config.settings.supervisor.offset_time, 0.8);
+  EXPECT_EQ(config.settings.supervisor.rest_rate, 0.003);
+  EXPECT_EQ(config.settings.supervisor.offset_limit, 0.005);
+  const auto& target =
+      dynamic_cast<const tasks::TargetTask&>(config.stack->task(config.stack->find_task("t")));
+  EXPECT_EQ(target.settings().max_lead, 0.002);
+  const std::string bad = error_of("supervisor: {offset_limit: -0.1}\n");
+  EXPECT_NE(bad.find("supervisor.offset_limit: expected a number >= 0"), std::string::npos) << bad;
 }
 
 TEST(ControllerConfig, MistakesNameTheFileLineAndExpectation) {
