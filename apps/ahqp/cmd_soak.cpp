@@ -46,10 +46,14 @@ nlohmann::ordered_json to_json(const ahqp::faults::SoakReport& r, bool details) 
     const auto kind = static_cast<EpisodeFault>(k);
     by_kind[std::string(to_string(kind))] = {{"injected", r.injected_by_kind[k]},
                                              {"unhandled", r.unhandled_by_kind[k]},
-                                             {"limit_violations", r.violations_by_kind[k]}};
+                                             {"limit_violations", r.violations_by_kind[k]},
+                                             {"switched", r.switched_by_kind[k]},
+                                             {"max_deviation", r.max_deviation_by_kind[k]}};
   }
   by_kind["none"] = {{"episodes", r.episodes - r.faults_injected},
-                     {"limit_violations", r.violations_by_kind[0]}};
+                     {"limit_violations", r.violations_by_kind[0]},
+                     {"switched", r.switched_by_kind[0]},
+                     {"max_deviation", r.max_deviation_by_kind[0]}};
   out["faults"] = by_kind;
   out["violations_by_quantity"] = r.violations_by_quantity;
   out["violations_at_safe_state_entry"] = r.violations_at_safe_state_entry;

@@ -265,6 +265,8 @@ SoakReport run_soak(const SoakSettings& settings) {
     Eigen::Isometry3d X_Wt = controller.data().X_Wd;
     X_Wt.translation() = plan.target;
     target_task.set_target(X_Wt);
+    const int switches_before = controller.supervisor().num_events();
+    double max_deviation = 0.0;  // over the constrained ticks outside a safe state
     if (plan.fault != EpisodeFault::kNone) {
       ++report.faults_injected;
       ++report.injected_by_kind[static_cast<std::size_t>(plan.fault)];
@@ -315,6 +317,9 @@ SoakReport run_soak(const SoakSettings& settings) {
 
       const controller::ControllerData& d = controller.data();
       if (entry_tick < 0 && d.safe_state) entry_tick = k;
+      if (!d.safe_state && d.behaviour == controller::Behaviour::kConstrained) {
+        max_deviation = std::max(max_deviation, controller.supervisor().deviation());
+      }
       if (!d.tau.allFinite()) ++report.nan_torques;
       if (status == controller::TickStatus::kSolverIterationLimit) ++report.solver_iteration_limits;
       analysis::RunLogSample& s = log.samples[static_cast<std::size_t>(k)];
@@ -344,6 +349,12 @@ SoakReport run_soak(const SoakSettings& settings) {
       }
     }
     report.ticks += k;
+    const auto kind_index = static_cast<std::size_t>(plan.fault);
+    if (controller.supervisor().num_events() > switches_before) {
+      ++report.switched_by_kind[kind_index];
+    }
+    report.max_deviation_by_kind[kind_index] =
+        std::max(report.max_deviation_by_kind[kind_index], max_deviation);
     log.samples.resize(static_cast<std::size_t>(k));
 
     // ---- the episode against the limits and the documented outcome ----

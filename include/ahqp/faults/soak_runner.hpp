@@ -64,6 +64,12 @@ struct SoakReport {
   std::array<long, kNumEpisodeFaults> unhandled_by_kind{};
   /// Limit violations of the episodes of each kind (index 0: episodes without a fault).
   std::array<long, kNumEpisodeFaults> violations_by_kind{};
+  /// Episodes of each kind in which the supervisor switched to the free behaviour at least once.
+  std::array<long, kNumEpisodeFaults> switched_by_kind{};
+  /// Largest supervisor deviation (rad, the e_q it judges) of each kind's episodes over the ticks
+  /// spent in the constrained behaviour outside a safe state: its distance to the threshold is the
+  /// margin against a switch nobody asked for.
+  std::array<double, kNumEpisodeFaults> max_deviation_by_kind{};
   /// Limit violations by quantity (q_d, dq_d, ddq_d, dddq_d, tau, dtau, xdot_d_linear, …).
   std::map<std::string, long> violations_by_quantity;
   /// Violations on the tick a safe state latched or the one after (the latch's own step).
