@@ -27,6 +27,7 @@ ComplianceSupervisor::ComplianceSupervisor(const SupervisorSettings& settings, i
     : settings_(settings),
       events_(static_cast<std::size_t>(max_events > 0 ? max_events : 1)),
       error_(Eigen::VectorXd::Zero(std::max(num_joints, 0))),
+      none_(Eigen::VectorXd::Zero(std::max(num_joints, 0))),
       smooth_(Eigen::VectorXd::Zero(std::max(num_joints, 0))),
       offset_(Eigen::VectorXd::Zero(std::max(num_joints, 0))) {}
 
@@ -41,7 +42,13 @@ void ComplianceSupervisor::reset() {
 
 bool ComplianceSupervisor::update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
                                   const Eigen::Ref<const Eigen::VectorXd>& q_d) {
-  error_ = q - q_d;
+  return update(t, dt, q, q_d, none_);
+}
+
+bool ComplianceSupervisor::update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                  const Eigen::Ref<const Eigen::VectorXd>& expected) {
+  error_ = q - q_d - expected;
   deviation_ = (error_ - offset_).cwiseAbs().maxCoeff();
   // A first-order low-pass lags a ramp of rate r by r·T: the lag is the rate's measure.
   smooth_ += std::min(1.0, dt / kRateTime) * (error_ - smooth_);

@@ -116,8 +116,9 @@ void read_supervisor(const Reader& r, const YAML::Node& node, controller::Superv
   r.require_map(node, "supervisor");
   r.check_keys(node, "supervisor",
                {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
-                "rest_rate", "offset_limit"});
+                "rest_rate", "offset_limit", "expect_lag"});
   if (node["enabled"]) s.enabled = r.boolean(node["enabled"], "supervisor.enabled");
+  if (node["expect_lag"]) s.expect_lag = r.boolean(node["expect_lag"], "supervisor.expect_lag");
   if (node["threshold"]) s.threshold = r.number(node["threshold"], "supervisor.threshold", 0.0);
   if (node["release"]) s.release = r.number(node["release"], "supervisor.release", 0.0);
   if (node["dwell_on"]) s.dwell_on = r.number(node["dwell_on"], "supervisor.dwell_on", 0.0);

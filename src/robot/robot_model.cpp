@@ -72,6 +72,7 @@ void select_joints(RobotModelImpl& impl, const LimitsFile& limits_file) {
   impl.limits.q_min.resize(n);
   impl.limits.q_max.resize(n);
   impl.home.resize(n);
+  impl.joint_damping.resize(n);
   const int home_key = mj_name2id(m, mjOBJ_KEY, "home");
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -79,6 +80,7 @@ void select_joints(RobotModelImpl& impl, const LimitsFile& limits_file) {
     impl.joint_names.push_back(name_or_empty(m, mjOBJ_JOINT, j));
     impl.qpos_adr.push_back(m->jnt_qposadr[j]);
     impl.dof_adr.push_back(m->jnt_dofadr[j]);
+    impl.joint_damping(i) = m->dof_damping[m->jnt_dofadr[j]];
     const bool limited = m->jnt_limited[j] != 0;
     impl.limits.q_min(i) = limited ? m->jnt_range[2 * j] : -kInf;
     impl.limits.q_max(i) = limited ? m->jnt_range[2 * j + 1] : kInf;
@@ -165,6 +167,10 @@ const JointLimits& RobotModel::limits() const {
 }
 const Eigen::VectorXd& RobotModel::home() const {
   return impl_->home;
+}
+
+const Eigen::VectorXd& RobotModel::joint_damping() const {
+  return impl_->joint_damping;
 }
 const std::filesystem::path& RobotModel::file() const {
   return impl_->file;

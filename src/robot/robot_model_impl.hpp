@@ -37,6 +37,7 @@ class RobotModelImpl {
   std::vector<int> dof_adr;    ///< dof (qvel) address of controlled joint i
   JointLimits limits;
   Eigen::VectorXd home;
+  Eigen::VectorXd joint_damping;
   std::vector<std::string> frame_names;  ///< sites [0, nsite), then bodies [nsite, nsite + nbody)
   int tool_frame = -1;
   int flange_frame = -1;

@@ -4,6 +4,7 @@ add_executable(test_controller_kinematic
   test_stack.cpp
   test_joint_impedance.cpp
   test_compliance_supervisor.cpp
+  test_tracking_lag.cpp
   test_closed_loop.cpp
   test_cartesian_stiffness.cpp)
 target_link_libraries(test_controller_kinematic PRIVATE ahqp::controller GTest::gtest_main)

@@ -88,17 +88,21 @@ TEST(ControllerConfig, JointLimitKeysReachTheConstraint) {
 
 TEST(ControllerConfig, SupervisorOffsetAndTargetLeadKeysAreRead) {
   const ControllerConfig config = parse_controller_config(
-      "supervisor: {offset_time: 0.8, rest_rate: 0.003, offset_limit: 0.005}\n"
+      "supervisor: {offset_time: 0.8, rest_rate: 0.003, offset_limit: 0.005, expect_lag: false}\n"
       "tasks:\n  - {name: t, type: target, max_lead: 0.002}\nlevels:\n  - {name: a, tasks: [t]}\n",
       "s.yaml", panda());
   EXPECT_EQ(config.settings.supervisor.offset_time, 0.8);
   EXPECT_EQ(config.settings.supervisor.rest_rate, 0.003);
   EXPECT_EQ(config.settings.supervisor.offset_limit, 0.005);
+  EXPECT_FALSE(config.settings.supervisor.expect_lag);
+  EXPECT_TRUE(controller::SupervisorSettings{}.expect_lag);
   const auto& target =
       dynamic_cast<const tasks::TargetTask&>(config.stack->task(config.stack->find_task("t")));
   EXPECT_EQ(target.settings().max_lead, 0.002);
   const std::string bad = error_of("supervisor: {offset_limit: -0.1}\n");
   EXPECT_NE(bad.find("supervisor.offset_limit: expected a number >= 0"), std::string::npos) << bad;
+  const std::string not_bool = error_of("supervisor: {expect_lag: 3}\n");
+  EXPECT_NE(not_bool.find("supervisor.expect_lag"), std::string::npos) << not_bool;
 }
 
 TEST(ControllerConfig, MistakesNameTheFileLineAndExpectation) {

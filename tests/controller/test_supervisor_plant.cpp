@@ -4,9 +4,11 @@
 #include "panda_fixture.hpp"
 
 #include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/tasks/target_task.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 namespace ahqp::controller {
@@ -118,6 +120,69 @@ TEST(SupervisorOnPlant, PayloadChangeAtAGraspDoesNotSwitch) {
   }
   EXPECT_EQ(controller.supervisor().num_events(), 0);
   EXPECT_LT(max_e_q_after, 0.5 * controller.supervisor().settings().threshold);
+}
+
+}  // namespace
+}  // namespace ahqp::controller
+
+namespace ahqp::controller {
+namespace {
+
+struct ReachRun {
+  int switches_to_free = 0;
+  double max_deviation = 0.0;  // the supervisor's judged deviation, in the constrained behaviour
+  double max_e_q = 0.0;        // the raw ‖q − q_d‖∞
+};
+
+// Nobody touches the arm: the target jumps between three far-apart poses of the box (0.3–0.5 m
+// apart), 2.5 s each, so the reference runs at the target's speed cap and the wrist joints at about
+// 1 rad/s. The default box, stack, gains and supervisor.
+ReachRun run_fast_reaches(bool expect_lag) {
+  sim::PlantSettings plant_settings;
+  plant_settings.scene_file = std::string(AHQP_SOURCE_DIR) + "/models/scenes/panda_table.xml";
+  sim::MujocoPlant plant(plant_settings);
+  const robot::RobotModel& model = testing::panda();
+  plant.reset(model.home(), Eigen::VectorXd::Zero(7));
+  ControllerSettings settings;
+  settings.supervisor.expect_lag = expect_lag;
+  DefaultStackIds ids;
+  Controller controller(model, make_default_stack(model, {}, &ids), settings);
+  auto& target = static_cast<tasks::TargetTask&>(controller.stack().task(ids.target));
+  robot::RobotState state;
+  state.resize(7);
+  plant.read_state(state);
+  controller.reset(state.q, state.dq);
+  const Eigen::Vector3d targets[] = {{0.6, 0.3, 0.3}, {0.4, -0.3, 0.6}, {0.35, 0.1, 0.2}};
+  ReachRun run;
+  for (int k = 0; k < 7500; ++k) {
+    if (k % 2500 == 0) target.set_target(testing::home_orientation_at(targets[k / 2500]));
+    plant.read_state(state);
+    const TickStatus status = controller.tick(state.q, state.dq);
+    EXPECT_FALSE(is_fault(status)) << to_string(status) << " at tick " << k;
+    if (is_fault(status)) break;
+    plant.write_torque(k * 1e-3, controller.data().tau);
+    run.max_e_q = std::max(run.max_e_q, controller.data().e_q);
+    if (controller.data().behaviour == Behaviour::kConstrained) {
+      run.max_deviation = std::max(run.max_deviation, controller.supervisor().deviation());
+    }
+  }
+  run.switches_to_free = controller.supervisor().num_events();
+  return run;
+}
+
+// The plant lags a fast reference by more than the threshold (joint 7: stiffness 50 N·m/rad
+// against its armature and damping) for longer than the dwell; judged against the lag the
+// reference motion explains, a reach is not taken for a push.
+TEST(SupervisorOnPlant, FastReachesWithNobodyTouchingDoNotSwitch) {
+  const double threshold = SupervisorSettings{}.threshold;
+  const ReachRun raw = run_fast_reaches(false);
+  // The case is a real one: without the lag model the raw deviation crosses the threshold.
+  EXPECT_GT(raw.max_deviation, threshold);
+  EXPECT_GE(raw.switches_to_free, 1);
+  const ReachRun judged = run_fast_reaches(true);
+  EXPECT_EQ(judged.switches_to_free, 0) << "max deviation " << judged.max_deviation;
+  EXPECT_LT(judged.max_deviation, threshold);
+  EXPECT_GT(judged.max_e_q, threshold);  // the raw error is still there
 }
 
 }  // namespace

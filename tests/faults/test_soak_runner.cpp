@@ -41,6 +41,8 @@ TEST(SoakRunner, EpisodesWithoutFaultsKeepEveryLimit) {
   EXPECT_EQ(report.nan_torques, 0);
   EXPECT_EQ(report.unexpected_safe_states, 0) << describe(report);
   EXPECT_EQ(report.plant_faults, 0);
+  // Reaches, short pushes and announced grasps only: nothing a person holds, so no switch.
+  EXPECT_EQ(report.switched_by_kind[0], 0) << "max deviation " << report.max_deviation_by_kind[0];
 }
 
 TEST(SoakRunner, CatchesAControllerWithItsLimitsOff) {

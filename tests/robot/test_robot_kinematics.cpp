@@ -46,6 +46,9 @@ TEST_F(PandaKinematics, JointNamesAndLimitsMatchTheTables) {
   EXPECT_DOUBLE_EQ(model.limits().tool_linear_velocity_max, 1.7);
   EXPECT_DOUBLE_EQ(model.limits().tool_angular_velocity_max, 2.5);
   EXPECT_LE((model.home() - ref::ready_pose()).norm(), 1e-12);
+  // The file's joint damping (panda-parameters.md: 1 N·m·s/rad on every arm joint).
+  ASSERT_EQ(model.joint_damping().size(), 7);
+  EXPECT_EQ(model.joint_damping(), Eigen::VectorXd::Ones(7));
 }
 
 TEST_F(PandaKinematics, LinkFramesMatchTheDhTableAtRandomConfigurations) {

@@ -32,6 +32,10 @@ struct SupervisorSettings {
   /// deviation below the threshold.
   double rest_rate = 0.002;
   double offset_limit = 0.01;  ///< rad: |o_i| is capped at this
+  /// Judge q − q_d against the lag the reference's own motion explains (TrackingLag: the joint
+  /// impedance law against the arm's inertia and joint damping), so a fast reach is not taken for
+  /// a push. The controller feeds the prediction in the constrained behaviour.
+  bool expect_lag = true;
   /// True when the thresholds are finite, 0 ≤ release < threshold, the dwells ≥ 0,
   /// offset_time, rest_rate and offset_limit ≥ 0.
   bool valid() const;
@@ -62,12 +66,17 @@ class ComplianceSupervisor {
   /// Never allocates.
   bool update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
               const Eigen::Ref<const Eigen::VectorXd>& q_d);
+  /// The same with the expected q − q_d of the reference motion (TrackingLag::expected()): the
+  /// deviation is ‖(q − q_d) − expected − o‖∞ and the offset learns (q − q_d) − expected.
+  bool update(double t, double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+              const Eigen::Ref<const Eigen::VectorXd>& q_d,
+              const Eigen::Ref<const Eigen::VectorXd>& expected);
   /// Back to constrained with the dwell timers and the offset cleared and the history kept.
   void reset();
 
   /// The static offset o of q − q_d (zero without update(t, dt, q, q_d)).
   const Eigen::VectorXd& offset() const { return offset_; }
-  /// The last deviation ‖(q − q_d) − o‖∞ of update(t, dt, q, q_d).
+  /// The last deviation ‖(q − q_d) − expected − o‖∞ of update(t, dt, q, q_d[, expected]).
   double deviation() const { return deviation_; }
 
   Behaviour behaviour() const { return behaviour_; }
@@ -87,7 +96,8 @@ class ComplianceSupervisor {
   double below_time_ = 0.0;  // time e_q has stayed below the release level
   std::vector<SwitchEvent> events_;
   int num_events_ = 0;
-  Eigen::VectorXd error_;   // q − q_d of the last tick
+  Eigen::VectorXd error_;   // q − q_d − expected of the last tick
+  Eigen::VectorXd none_;    // a zero expected lag
   Eigen::VectorXd smooth_;  // q − q_d through a 0.1 s low-pass (its lag measures the rate)
   Eigen::VectorXd offset_;  // the static offset o
   double deviation_ = 0.0;

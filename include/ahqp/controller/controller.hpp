@@ -5,6 +5,7 @@
 #include <ahqp/controller/compliance_supervisor.hpp>
 #include <ahqp/controller/stack.hpp>
 #include <ahqp/controller/tick_status.hpp>
+#include <ahqp/controller/tracking_lag.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/solver/hlsp_settings.hpp>
 #include <ahqp/solver/hlsp_solver.hpp>
@@ -156,6 +157,8 @@ class Controller {
   Stack stack_;
   ControllerSettings settings_;
   ComplianceSupervisor supervisor_;
+  TrackingLag lag_;               // the q − q_d the reference motion explains (supervisor)
+  Eigen::VectorXd lag_coriolis_;  // C(q, q̇) q̇ = m − g, the lag model's input
   std::vector<solver::HlspProblem> problems_;  // two: the placement in use and the requested one
   std::vector<solver::HlspSolver> solvers_;
   int slot_ = 0;  // index of the placement in use in problems_/solvers_

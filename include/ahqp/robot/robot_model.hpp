@@ -47,6 +47,9 @@ class RobotModel {
   const JointLimits& limits() const;
   /// The model's home configuration (its "home" keyframe, else zeros clamped into the range).
   const Eigen::VectorXd& home() const;
+  /// Viscous damping of each controlled joint (N·m·s/rad, the file's `damping`; 0 when none). Not
+  /// part of the dynamics terms of RobotData; the compliance supervisor's lag model reads it.
+  const Eigen::VectorXd& joint_damping() const;
   const std::filesystem::path& file() const;
 
   /// Id of a frame: a site name first, else a body name. Throws ModelError when unknown.
