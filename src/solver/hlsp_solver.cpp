@@ -20,6 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRoundingMultiplier = 1e-14;
 // Rounds of "add the violated hard rows and jump again" a warm start may take.
 constexpr int kWarmRepairs = 8;
+// Least-squares triangles with a larger diagonal ratio get one step of iterative refinement.
+constexpr double kRefineCondition = 1e4;
 
 int total_rows(const LevelCapacity& c) {
   return c.max_inequalities + c.max_bounds;
@@ -696,6 +698,8 @@ void HlspWorkspace::refactor_least_squares(int data_rows) {
     ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
                                   ls_weight_.data(), ls_tolerance_, work_.data());
   }
+  // The pivoted triangle's diagonal decreases: its first over its last entry estimates κ.
+  ls_condition_ = ls_rank_ > 0 ? std::abs(ls_(0, 0) / ls_(ls_rank_ - 1, ls_rank_ - 1)) : 1.0;
   factor_valid_ = true;
 }
 
@@ -806,11 +810,15 @@ void HlspWorkspace::compute_step() {
   }
   res_.head(m) = rhs_.head(m);
   solve_least_squares(rhs_, z_);
-  // One step of iterative refinement on the least-squares system.
-  detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
-                   res_.data());
-  solve_least_squares(res_, dz_);
-  z_.head(free_cols) += dz_.head(free_cols);
+  // One step of iterative refinement on the least-squares system, unless its triangle is well
+  // conditioned: Householder QR is backward stable, so the forward error is then at rounding
+  // level already (at most about κ²·u ≤ 1e-8 relative for κ ≤ kRefineCondition).
+  if (ls_condition_ > kRefineCondition) {
+    detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
+                     res_.data());
+    solve_least_squares(res_, dz_);
+    z_.head(free_cols) += dz_.head(free_cols);
+  }
   p_ = p0_;
   detail::gemv_add(n, free_cols, 1.0, rotated_.data() + h * ldr, ldr, z_.data(), p_.data());
 }

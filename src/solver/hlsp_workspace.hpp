@@ -114,6 +114,7 @@ class HlspWorkspace {
   int ls_rows_ = 0;
   int ls_rank_ = 0;
   double ls_tolerance_ = 0.0;
+  double ls_condition_ = 1.0;  // diagonal ratio of the least-squares triangle
   bool factor_valid_ = false;
   bool hard_valid_ = false;  // the hard part of the factorisation (hard_qr_, rotated_) is current
   Eigen::MatrixXd fix_qr_;   // n × (largest row count of a level)
