@@ -17,10 +17,15 @@ template <typename Block>
 bool all_finite(const Block& block) {
   constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
   const double* data = block.data();
-  const auto rows = block.rows();
+  auto rows = block.rows();
+  auto cols = block.cols();
   const auto stride = block.outerStride();
+  if (rows == stride || cols == 1) {  // contiguous: one long loop instead of short columns
+    rows *= cols;
+    cols = 1;
+  }
   std::uint64_t largest = 0;
-  for (Eigen::Index j = 0; j < block.cols(); ++j) {
+  for (Eigen::Index j = 0; j < cols; ++j) {
     const double* col = data + j * stride;
     for (Eigen::Index i = 0; i < rows; ++i) {
       largest = std::max(largest, std::bit_cast<std::uint64_t>(col[i]) & kExponent);
