@@ -218,6 +218,7 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
   basis_.setIdentity();
   free_ = n;
   num_active_hard_ = 0;
+  num_hard_ = 0;
   iterations_left_ = settings.max_iterations;
   result.status = HlspStatus::kOptimal;
   result.num_levels = num_levels;
@@ -302,10 +303,7 @@ void HlspWorkspace::prepare_level(int k) {
     }
     for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
   }
-  num_hard_ = 0;
-  for (int id = 0; id < level_offset_[k]; ++id) {
-    if (row_used_[id] != 0 && row_fixed_[id] == 0) hard_ids_[num_hard_++] = id;
-  }
+  // hard_ids_ (the unfixed rows of the levels above, ascending) is extended by finish_level.
   num_soft_ = 0;
   for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
     if (row_used_[id] != 0) {
@@ -943,6 +941,10 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
   const int before = free_;
   fix_rows_in_basis(count);
   report.rank = before - free_;
+  // The level's rows left unfixed are hard rows of every level below.
+  for (int j = 0; j < num_soft_; ++j) {
+    if (row_fixed_[soft_ids_[j]] == 0) hard_ids_[num_hard_++] = soft_ids_[j];
+  }
 }
 
 void HlspWorkspace::fix_rows_in_basis(int count) {
