@@ -6,3 +6,7 @@ ahqp_add_library(solver
     householder_qr.cpp
     hlsp_solver.cpp
   PUBLIC_DEPS Eigen3::Eigen)
+# The workspace's small row helpers (row_dot, row_scale, …) are called in every loop of a solve:
+# without this, -fPIC makes GCC assume they may be interposed and neither inline them nor call
+# them directly (each call goes through the PLT).
+target_compile_options(ahqp_solver PRIVATE -fno-semantic-interposition)
