@@ -8,8 +8,10 @@
 #include <Eigen/Householder>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ahqp::solver {
@@ -67,6 +69,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   row_lower_.setZero(total_rows_);
   row_upper_.setZero(total_rows_);
   row_norm_.setOnes(total_rows_);
+  row_bound_scale_.setZero(total_rows_);
   row_index_.assign(rows, -1);
   row_coefficient_.setOnes(total_rows_);
   dense_rows_.setZero(n, total_rows_);
@@ -154,65 +157,98 @@ void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
   }
 }
 
-double HlspWorkspace::row_scale(int id, double x_scale) const {
+double HlspWorkspace::interval_scale(double lower, double upper) {
   double bound = 0.0;
-  if (std::isfinite(row_lower_(id))) bound = std::abs(row_lower_(id));
-  if (std::isfinite(row_upper_(id))) bound = std::max(bound, std::abs(row_upper_(id)));
-  return row_norm_(id) * x_scale + bound;
-}
-
-double HlspWorkspace::row_violation(int id, double value) const {
-  if (value < row_lower_(id)) return row_lower_(id) - value;
-  if (value > row_upper_(id)) return value - row_upper_(id);
-  return 0.0;
+  if (std::isfinite(lower)) bound = std::abs(lower);
+  if (std::isfinite(upper)) bound = std::max(bound, std::abs(upper));
+  return bound;
 }
 
 // ---------------------------------------------------------------------------------------------
 // The solve: level by level; each level is a convex QP over the set its predecessors left.
 
-void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
-                          HlspResult& result) {
+HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
+                               HlspResult& result) {
   problem_ = &problem;
   settings_ = &settings;
   const int n = num_variables_;
   const int num_levels = problem.num_levels();
 
+  // One pass over the input copies the rows and screens them for what validate() refuses: the
+  // largest exponent field of every number read (all ones is NaN or ±Inf; an integer maximum,
+  // which vectorises) and one comparison chain per interval (false for a NaN bound). Only a
+  // problem that fails the screen goes through HlspProblem::validate(), which names the error.
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  std::uint64_t exponent = 0;
+  auto screen = [&](const double* data, long count) {
+    for (long i = 0; i < count; ++i)
+      exponent = std::max(exponent, std::bit_cast<std::uint64_t>(data[i]) & kExponent);
+  };
+  bool suspect = n < 1;
   std::fill(row_used_.begin(), row_used_.end(), 0);
+  std::fill(row_equal_.begin(), row_equal_.end(), 0);
   for (int k = 0; k < num_levels; ++k) {
     const HlspLevel& lv = problem.level(k);
     const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+    suspect = suspect || !(lv.damping >= 0.0 && lv.damping < kInf) || lv.A().cols() != n ||
+              lv.C().cols() != n;
+    {
+      const auto A = lv.A();
+      const int ne = lv.num_equalities();
+      if (A.outerStride() == ne) {
+        screen(A.data(), static_cast<long>(ne) * n);
+      } else {
+        for (int l = 0; l < n; ++l) screen(A.data() + l * A.outerStride(), ne);
+      }
+      screen(lv.b().data(), ne);
+    }
+    bool bad_interval = false;
     for (int i = 0; i < lv.num_inequalities(); ++i) {
       const int id = level_offset_[k] + i;
+      const double lo = lv.lower()(i);
+      const double up = lv.upper()(i);
+      bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf);
       row_used_[id] = 1;
-      row_lower_(id) = lv.lower()(i);
-      row_upper_(id) = lv.upper()(i);
+      row_lower_(id) = lo;
+      row_upper_(id) = up;
+      row_equal_[id] = lo == up ? 1 : 0;
       row_index_[id] = -1;
       // A contiguous copy: rows of the column-major C are strided.
       double* row = dense_rows_.col(id).data();
       const double* source = lv.C().data() + i;
       const long stride = lv.C().outerStride();
       for (int l = 0; l < n; ++l) row[l] = source[l * stride];
+      screen(row, n);
       row_norm_(id) =
           std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
+      row_bound_scale_(id) = interval_scale(lo, up);
     }
     for (int i = 0; i < lv.num_bounds(); ++i) {
       const int id = level_offset_[k] + c.max_inequalities + i;
       const double a = lv.bound_coefficient()(i);
-      double lo = lv.bound_lower()(i);
-      double up = lv.bound_upper()(i);
+      const int index = lv.bound_index()(i);
+      const double lo = lv.bound_lower()(i);
+      const double up = lv.bound_upper()(i);
+      bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf) || index < 0 ||
+                     index >= n || a == 0.0;
       row_used_[id] = 1;
       row_lower_(id) = lo;
       row_upper_(id) = up;
-      row_index_[id] = lv.bound_index()(i);
+      row_equal_[id] = lo == up ? 1 : 0;
+      row_index_[id] = index;
       row_coefficient_(id) = a;
       row_norm_(id) = std::abs(a);
+      row_bound_scale_(id) = interval_scale(lo, up);
     }
+    screen(lv.bound_coefficient().data(), lv.num_bounds());
+    suspect = suspect || bad_interval;
   }
-  for (int id = 0; id < total_rows_; ++id) {
-    row_fixed_[id] = 0;
-    side_[id] = 0;
-    row_equal_[id] = row_used_[id] != 0 && row_lower_(id) == row_upper_(id) ? 1 : 0;
+  if (suspect || exponent == kExponent) {
+    const HlspError error = problem.validate(&result.invalid_level);
+    if (error != HlspError::kNone) return error;
   }
+  std::fill(row_fixed_.begin(), row_fixed_.end(), 0);
+  std::fill(side_.begin(), side_.end(), 0);
 
   x_.setZero();
   basis_.setIdentity();
@@ -241,10 +277,10 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     finish_level(k, report);
     solved = k + 1;
   }
+  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
-    report.violation = level_violation(k);
-    report.active_rows = level_active_rows(k);
+    report_rows(k, x_scale, report);
     if (k >= solved) {
       report.rank = 0;
       if (k > solved) {
@@ -254,9 +290,12 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     }
   }
   result.x = x_;
+  return HlspError::kNone;
 }
 
-double HlspWorkspace::level_violation(int k) const {
+// The level's violation ‖r_k(x)‖ and its rows at or beyond a bound, at the returned x (one dot
+// product per row for both).
+void HlspWorkspace::report_rows(int k, double x_scale, LevelReport& report) const {
   const HlspLevel& lv = problem_->level(k);
   double sum = 0.0;
   const int ne = lv.num_equalities();
@@ -267,25 +306,19 @@ double HlspWorkspace::level_violation(int k) const {
     sum += detail::dot(r, r, ne);
   }
   const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+  const double feasibility = settings_->feasibility_tolerance;
+  int active = 0;
   auto add = [&](int id) {
-    const double v = row_violation(id, row_dot(id, x_));
+    const double value = row_dot(id, x_);
+    const double v = row_violation(id, value);
     sum += v * v;
+    const double tol = feasibility * row_scale(id, x_scale);
+    if (value <= row_lower_(id) + tol || value >= row_upper_(id) - tol) ++active;
   };
   for (int i = 0; i < lv.num_inequalities(); ++i) add(level_offset_[k] + i);
   for (int i = 0; i < lv.num_bounds(); ++i) add(level_offset_[k] + c.max_inequalities + i);
-  return std::sqrt(sum);
-}
-
-int HlspWorkspace::level_active_rows(int k) const {
-  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
-  int count = 0;
-  for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
-    if (row_used_[id] == 0) continue;
-    const double v = row_dot(id, x_);
-    const double tol = settings_->feasibility_tolerance * row_scale(id, x_scale);
-    if (v <= row_lower_(id) + tol || v >= row_upper_(id) - tol) ++count;
-  }
-  return count;
+  report.violation = std::sqrt(sum);
+  report.active_rows = active;
 }
 
 void HlspWorkspace::prepare_level(int k) {
@@ -1003,12 +1036,10 @@ const HlspResult& HlspSolver::solve(const HlspProblem& problem) {
                         ? HlspError::kSizeMismatch
                         : HlspError::kCapacityExceeded;
   }
-  if (result_.error == HlspError::kNone) result_.error = problem.validate(&result_.invalid_level);
-  if (result_.error != HlspError::kNone) {
-    result_.status = HlspStatus::kInvalidInput;
-  } else {
-    workspace_->solve(problem, settings_, result_);
-  }
+  // The workspace screens the input while it copies the rows and validates only on suspicion.
+  if (result_.error == HlspError::kNone)
+    result_.error = workspace_->solve(problem, settings_, result_);
+  if (result_.error != HlspError::kNone) result_.status = HlspStatus::kInvalidInput;
   result_.solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return result_;

@@ -17,8 +17,10 @@ class HlspWorkspace {
  public:
   explicit HlspWorkspace(const HlspCapacity& capacity);
 
-  /// Solves `problem` (already validated) into `result`. Never allocates.
-  void solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result);
+  /// Solves `problem` into `result`, or returns what HlspProblem::validate() finds wrong with it
+  /// (the rows are screened while they are copied; result and warm start are then untouched).
+  /// Never allocates.
+  HlspError solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result);
   void reset_warm_start();
 
   bool fits(const HlspProblem& problem) const;
@@ -30,8 +32,16 @@ class HlspWorkspace {
                    int out_stride) const;
   void row_axpy(int id, double scale, Eigen::VectorXd& v) const;
   double active_bound(int id) const { return side_[id] > 0 ? row_upper_(id) : row_lower_(id); }
-  double row_scale(int id, double x_scale) const;
-  double row_violation(int id, double value) const;
+  // ‖row‖·x_scale + the larger finite |bound|: what feasibility_tolerance is relative to.
+  double row_scale(int id, double x_scale) const {
+    return row_norm_(id) * x_scale + row_bound_scale_(id);
+  }
+  static double interval_scale(double lower, double upper);
+  double row_violation(int id, double value) const {
+    if (value < row_lower_(id)) return row_lower_(id) - value;
+    if (value > row_upper_(id)) return value - row_upper_(id);
+    return 0.0;
+  }
 
   // --- one level ---
   bool solve_level(int k);
@@ -55,8 +65,7 @@ class HlspWorkspace {
   int worst_multiplier();
   void finish_level(int k, LevelReport& report);
   void fix_rows_in_basis(int count);
-  double level_violation(int k) const;
-  int level_active_rows(int k) const;
+  void report_rows(int k, double x_scale, LevelReport& report) const;
 
   int num_variables_ = 0;
   int max_levels_ = 0;
@@ -76,6 +85,7 @@ class HlspWorkspace {
   std::vector<int> row_level_, row_local_;
   std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_;
   Eigen::VectorXd row_lower_, row_upper_, row_norm_;
+  Eigen::VectorXd row_bound_scale_;     // the larger finite |bound| of each row
   std::vector<int> row_index_;          // a bound row's variable, -1 for a general row
   Eigen::VectorXd row_coefficient_;     // a bound row's coefficient
   Eigen::MatrixXd dense_rows_;          // n × rows: general row id in column id (contiguous)
