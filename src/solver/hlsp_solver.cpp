@@ -202,43 +202,67 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
       }
       screen(lv.b().data(), ne);
     }
+    // Local pointers: a store through (unsigned) char may alias every member and every level
+    // field, which would otherwise be reloaded after each one.
+    unsigned char* used = row_used_.data();
+    unsigned char* equal = row_equal_.data();
+    int* index_of = row_index_.data();
+    double* row_lo = row_lower_.data();
+    double* row_up = row_upper_.data();
+    double* norm = row_norm_.data();
+    double* bound_scale = row_bound_scale_.data();
     bool bad_interval = false;
-    for (int i = 0; i < lv.num_inequalities(); ++i) {
-      const int id = level_offset_[k] + i;
-      const double lo = lv.lower()(i);
-      const double up = lv.upper()(i);
-      bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf);
-      row_used_[id] = 1;
-      row_lower_(id) = lo;
-      row_upper_(id) = up;
-      row_equal_[id] = lo == up ? 1 : 0;
-      row_index_[id] = -1;
-      // A contiguous copy: rows of the column-major C are strided.
-      double* row = dense_rows_.col(id).data();
-      const double* source = lv.C().data() + i;
+    {
+      const int ni = lv.num_inequalities();
+      const double* C = lv.C().data();
       const long stride = lv.C().outerStride();
-      for (int l = 0; l < n; ++l) row[l] = source[l * stride];
-      screen(row, n);
-      row_norm_(id) =
-          std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
-      row_bound_scale_(id) = interval_scale(lo, up);
+      const double* lower = lv.lower().data();
+      const double* upper = lv.upper().data();
+      double* rows = dense_rows_.data();
+      const long ld = dense_rows_.outerStride();
+      for (int i = 0; i < ni; ++i) {
+        const int id = level_offset_[k] + i;
+        const double lo = lower[i];
+        const double up = upper[i];
+        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf);
+        used[id] = 1;
+        row_lo[id] = lo;
+        row_up[id] = up;
+        equal[id] = lo == up ? 1 : 0;
+        index_of[id] = -1;
+        // A contiguous copy: rows of the column-major C are strided.
+        double* row = rows + id * ld;
+        for (int l = 0; l < n; ++l) row[l] = C[i + l * stride];
+        screen(row, n);
+        norm[id] =
+            std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
+        bound_scale[id] = interval_scale(lo, up);
+      }
     }
-    for (int i = 0; i < lv.num_bounds(); ++i) {
-      const int id = level_offset_[k] + c.max_inequalities + i;
-      const double a = lv.bound_coefficient()(i);
-      const int index = lv.bound_index()(i);
-      const double lo = lv.bound_lower()(i);
-      const double up = lv.bound_upper()(i);
-      bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf) || index < 0 ||
-                     index >= n || a == 0.0;
-      row_used_[id] = 1;
-      row_lower_(id) = lo;
-      row_upper_(id) = up;
-      row_equal_[id] = lo == up ? 1 : 0;
-      row_index_[id] = index;
-      row_coefficient_(id) = a;
-      row_norm_(id) = std::abs(a);
-      row_bound_scale_(id) = interval_scale(lo, up);
+    {
+      const int nb = lv.num_bounds();
+      const int first = level_offset_[k] + c.max_inequalities;
+      const double* coefficient = lv.bound_coefficient().data();
+      const int* index = lv.bound_index().data();
+      const double* lower = lv.bound_lower().data();
+      const double* upper = lv.bound_upper().data();
+      double* row_coefficient = row_coefficient_.data();
+      for (int i = 0; i < nb; ++i) {
+        const int id = first + i;
+        const double a = coefficient[i];
+        const double lo = lower[i];
+        const double up = upper[i];
+        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf) || index[i] < 0 ||
+                       index[i] >= n || a == 0.0;
+        used[id] = 1;
+        row_lo[id] = lo;
+        row_up[id] = up;
+        equal[id] = lo == up ? 1 : 0;
+        index_of[id] = index[i];
+        row_coefficient[id] = a;
+        norm[id] = std::abs(a);
+        bound_scale[id] = interval_scale(lo, up);
+      }
     }
     screen(lv.bound_coefficient().data(), lv.num_bounds());
     suspect = suspect || bad_interval;
@@ -337,13 +361,20 @@ void HlspWorkspace::prepare_level(int k) {
     for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
   }
   // hard_ids_ (the unfixed rows of the levels above, ascending) is extended by finish_level.
-  num_soft_ = 0;
+  // Local pointers: a store through signed char may alias every member, which would otherwise
+  // be reloaded after each one (the same in the loops below that write side_).
+  signed char* side = side_.data();
+  const unsigned char* used = row_used_.data();
+  const unsigned char* equal = row_equal_.data();
+  int* soft = soft_ids_.data();
+  int count = 0;
   for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
-    if (row_used_[id] != 0) {
-      soft_ids_[num_soft_++] = id;
-      side_[id] = row_equal_[id] != 0 ? 1 : 0;
+    if (used[id] != 0) {
+      soft[count++] = id;
+      side[id] = equal[id] != 0 ? 1 : 0;
     }
   }
+  num_soft_ = count;
   x_start_ = x_;
   x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   factor_valid_ = false;
@@ -365,27 +396,35 @@ void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, in
 // problem it defines and keep its minimiser when it respects every other hard row.
 bool HlspWorkspace::try_warm_jump(int k) {
   const signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
-  for (int j = 0; j < num_active_hard_; ++j) {
-    saved_ids_[j] = active_hard_[j];
-    saved_sides_[j] = side_[active_hard_[j]];
+  signed char* side = side_.data();
+  int* active = active_hard_.data();
+  const int* hard = hard_ids_.data();
+  const int* soft = soft_ids_.data();
+  const unsigned char* equal = row_equal_.data();
+  const double* lower = row_lower_.data();
+  const double* upper = row_upper_.data();
+  const int saved_count = num_active_hard_;
+  saved_count_ = saved_count;
+  for (int j = 0; j < saved_count; ++j) {
+    saved_ids_[j] = active[j];
+    saved_sides_[j] = side[active[j]];
+    side[active[j]] = 0;
   }
-  saved_count_ = num_active_hard_;
-  const int saved_count = saved_count_;
-  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
-  num_active_hard_ = 0;
-  for (int j = 0; j < num_hard_; ++j) {
-    const int id = hard_ids_[j];
+  int count = 0;
+  for (int j = 0, nh = num_hard_; j < nh; ++j) {
+    const int id = hard[j];
     const signed char s = warm[id];
-    if (s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id))) {
-      active_hard_[num_active_hard_++] = id;
-      side_[id] = s;
+    if (s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id])) {
+      active[count++] = id;
+      side[id] = s;
     }
   }
-  for (int j = 0; j < num_soft_; ++j) {
-    const int id = soft_ids_[j];
-    if (row_equal_[id] != 0) continue;
+  num_active_hard_ = count;
+  for (int j = 0, ns = num_soft_; j < ns; ++j) {
+    const int id = soft[j];
+    if (equal[id] != 0) continue;
     const signed char s = warm[id];
-    side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
+    side[id] = s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id]) ? s : 0;
   }
   // The minimiser of that working set; hard rows it violates join the set on the violated side
   // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
@@ -953,8 +992,11 @@ int HlspWorkspace::worst_multiplier() {
 void HlspWorkspace::finish_level(int k, LevelReport& report) {
   const HlspLevel& lv = problem_->level(k);
   signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
-  for (int j = 0; j < num_hard_; ++j) warm[hard_ids_[j]] = side_[hard_ids_[j]];
-  for (int j = 0; j < num_soft_; ++j) warm[soft_ids_[j]] = side_[soft_ids_[j]];
+  const signed char* side = side_.data();
+  const int* hard = hard_ids_.data();
+  const int* soft = soft_ids_.data();
+  for (int j = 0, nh = num_hard_; j < nh; ++j) warm[hard[j]] = side[hard[j]];
+  for (int j = 0, ns = num_soft_; j < ns; ++j) warm[soft[j]] = side[soft[j]];
   warm_valid_[k] = 1;
 
   int count = 0;

@@ -31,20 +31,23 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
   const int c = static_cast<int>(a.cols());
   const long ld = a.outerStride();
   double* A = a.data();
-  // work[0, c): remaining column norms (downdated), work[c, 2c): norms at the last recompute.
+  // work[0, c): remaining squared column norms (downdated), work[c, 2c): the same at the last
+  // recompute. Squares spare a square root and two divisions per column and step; the pivot
+  // test norm·weight > tolerance is compared squared (all three are non-negative).
   double* norms = work;
   double* reference = work + c;
   for (int j = 0; j < c; ++j) {
     perm[j] = j;
-    norms[j] = reference[j] = std::sqrt(dot(A + j * ld, A + j * ld, m));
+    norms[j] = reference[j] = dot(A + j * ld, A + j * ld, m);
   }
   const int steps = std::min(m, c);
+  const double tolerance2 = tolerance * tolerance;
   int rank = 0;
   for (int i = 0; i < steps; ++i) {
     int best = -1;
-    double best_norm = tolerance;
+    double best_norm = tolerance2;
     for (int j = i; j < c; ++j) {
-      const double weighted = norms[j] * column_weight[j];
+      const double weighted = norms[j] * (column_weight[j] * column_weight[j]);
       if (weighted > best_norm) {
         best_norm = weighted;
         best = j;
@@ -61,17 +64,16 @@ int pivoted_qr(MatrixRef a, double* tau, int* perm, double* column_weight, doubl
     double* head = A + i * ld + i;
     head[0] = make_reflector(head, m - i, tau[i]);
     for (int j = i + 1; j < c; ++j) reflect(head + 1, tau[i], A + j * ld + i, m - i);
-    // Downdate the remaining norms; recompute one when cancellation has eaten its digits.
+    // Downdate the remaining norms; recompute one when cancellation has eaten its digits (what
+    // is left is at most 1e-8 of its square at the last recompute, as LAPACK's xGEQP3).
     for (int j = i + 1; j < c; ++j) {
       if (norms[j] == 0.0) continue;
       const double* col = A + j * ld;
-      const double ratio = std::abs(col[i]) / norms[j];
-      const double left = std::max(0.0, (1.0 - ratio) * (1.0 + ratio));
-      const double estimate = norms[j] / reference[j];
-      if (left * estimate * estimate <= 1e-8) {
-        norms[j] = reference[j] = std::sqrt(dot(col + i + 1, col + i + 1, m - i - 1));
+      const double left = norms[j] - col[i] * col[i];
+      if (left <= 1e-8 * reference[j]) {
+        norms[j] = reference[j] = dot(col + i + 1, col + i + 1, m - i - 1);
       } else {
-        norms[j] *= std::sqrt(left);
+        norms[j] = left;
       }
     }
     rank = i + 1;
