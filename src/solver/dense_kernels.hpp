@@ -5,14 +5,50 @@
 
 #include <Eigen/Core>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace ahqp::solver::detail {
 
-/// Σ a[i]·b[i] over n contiguous entries. Through Eigen's packet reduction: a plain loop cannot
-/// be vectorised without reassociating the sum (which the compiler may not do for doubles).
+/// Σ a[i]·b[i] over n contiguous entries. A plain loop cannot be vectorised without
+/// reassociating the sum (which the compiler may not do for doubles). With AVX-512: two
+/// accumulators over blocks of 8 and one masked block for the tail (masked-out lanes are not
+/// read), so a dot of 13 entries is two loads and one reduction; Eigen's packet reduction, which
+/// finishes the tail one scalar at a time, otherwise.
+#if defined(__AVX512F__) && defined(__GNUC__) && !defined(__clang__)
+// GCC 12's _mm512_reduce_add_pd starts from _mm256_undefined_pd(), which -Wuninitialized reports
+// (a false positive inside the intrinsics header, like the ones CMakeLists.txt silences).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 inline double dot(const double* a, const double* b, int n) {
+#if defined(__AVX512F__)
+  __m512d acc0 = _mm512_setzero_pd();
+  __m512d acc1 = _mm512_setzero_pd();
+  int i = 0;
+  for (; i + 16 <= n; i += 16) {
+    acc0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), acc0);
+    acc1 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 8), _mm512_loadu_pd(b + i + 8), acc1);
+  }
+  if (i + 8 <= n) {
+    acc0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), acc0);
+    i += 8;
+  }
+  if (i < n) {
+    const auto mask = static_cast<__mmask8>((1u << (n - i)) - 1u);
+    acc1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, a + i), _mm512_maskz_loadu_pd(mask, b + i),
+                           acc1);
+  }
+  return _mm512_reduce_add_pd(_mm512_add_pd(acc0, acc1));
+#else
   if (n <= 0) return 0.0;
   return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
+#endif
 }
+#if defined(__AVX512F__) && defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 /// Σ a[i·stride]·b[i]: a row of a column-major matrix against a contiguous vector.
 inline double dot_strided(const double* a, long stride, const double* b, int n) {
