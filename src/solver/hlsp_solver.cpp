@@ -1026,20 +1026,31 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
   const int d = free_;
   if (count == 0 || d == 0) return;
   const HlspLevel& lv = problem_->level(level_);
+  // Any orthonormal basis of the free directions will do. The rotated basis of the level's last
+  // factorisation is one, and the least-squares matrix already holds the equality rows in its
+  // free columns: only the h hard columns are left to project.
+  const bool rotated = hard_valid_;
+  const Eigen::MatrixXd& source = rotated ? rotated_ : basis_;
+  const int known = rotated && factor_valid_ && d > num_hard_rank_ ? d - num_hard_rank_ : 0;
+  const int project = d - known;
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
+    double* out = fix_qr_.col(c).data();
     if (id < 0) {
       // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
       const auto A = lv.A();
       double* row = work_.data();
       for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-      detail::project_row(row, num_variables_, basis_.data(), basis_.outerStride(), d,
-                          fix_qr_.col(c).data(), 1);
+      detail::project_row(row, num_variables_, source.data(), source.outerStride(), project, out,
+                          1);
+      const double* known_row = ls_copy_.data() + i;
+      const long ld = ls_copy_.outerStride();
+      for (int j = 0; j < known; ++j) out[project + j] = known_row[j * ld];
       const double norm = eq_norm_(i);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
-      row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);
+      row_project(id, source, 0, d, out, 1);
       fix_weight_(c) = 1.0 / row_norm_(id);
     }
   }
@@ -1047,9 +1058,12 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
       detail::pivoted_qr(fix_qr_.topLeftCorner(d, count), fix_tau_.data(), fix_perm_.data(),
                          fix_weight_.data(), settings_->rank_tolerance, work_.data());
   if (rank == 0) return;
+  free_ = d - rank;
+  // No level below needs the basis when no direction is left or this is the last level.
+  if (rank == d || level_ + 1 >= problem_->num_levels()) return;
+  if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
   detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
   for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
-  free_ = d - rank;
 }
 
 // ---------------------------------------------------------------------------------------------
