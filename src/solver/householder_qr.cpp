@@ -91,11 +91,19 @@ void apply_qt(const Eigen::MatrixXd& storage, int m, int rank, const double* tau
 void reflect_right(double* z, long ldz, int rows, int cols, const double* essential, double tau,
                    double* work) {
   if (tau == 0.0) return;
-  // w = Z v, then Z -= τ w vᵀ.
+  // w = Z v, then Z -= τ w vᵀ. Columns whose entry of v is exactly zero are skipped: a bound row
+  // projected on a basis that is still a signed permutation (the first levels) gives a reflector
+  // with one non-zero, which then swaps two columns in O(rows) instead of O(rows·cols).
   for (int r = 0; r < rows; ++r) work[r] = z[r];
-  gemv_add(rows, cols - 1, 1.0, z + ldz, ldz, essential, work);
+  for (int l = 0; l + 1 < cols; ++l) {
+    const double s = essential[l];
+    if (s == 0.0) continue;
+    const double* col = z + (l + 1) * ldz;
+    for (int r = 0; r < rows; ++r) work[r] += s * col[r];
+  }
   for (int r = 0; r < rows; ++r) z[r] -= tau * work[r];
   for (int l = 0; l + 1 < cols; ++l) {
+    if (essential[l] == 0.0) continue;
     const double s = tau * essential[l];
     double* col = z + (l + 1) * ldz;
     for (int r = 0; r < rows; ++r) col[r] -= s * work[r];
