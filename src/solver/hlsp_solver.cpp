@@ -349,7 +349,7 @@ void HlspWorkspace::prepare_level(int k) {
   level_ = k;
   const HlspLevel& lv = problem_->level(k);
   damping_ = lv.damping;
-  {
+  if (free_ > 0) {  // the norms serve the least squares and the fixing, none of which runs at 0
     const int ne = lv.num_equalities();
     const auto A = lv.A();
     double* norm = eq_norm_.data();
