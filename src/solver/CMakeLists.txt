@@ -10,3 +10,6 @@ ahqp_add_library(solver
 # without this, -fPIC makes GCC assume they may be interposed and neither inline them nor call
 # them directly (each call goes through the PLT).
 target_compile_options(ahqp_solver PRIVATE -fno-semantic-interposition)
+# The solver never reads errno: a square root is then one instruction, with no branch to libm for
+# a negative argument.
+target_compile_options(ahqp_solver PRIVATE -fno-math-errno)
