@@ -1039,11 +1039,13 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
     if (id < 0) {
       // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
-      const auto A = lv.A();
-      double* row = work_.data();
-      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-      detail::project_row(row, num_variables_, source.data(), source.outerStride(), project, out,
-                          1);
+      if (project > 0) {
+        const auto A = lv.A();
+        double* row = work_.data();
+        for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+        detail::project_row(row, num_variables_, source.data(), source.outerStride(), project, out,
+                            1);
+      }
       const double* known_row = ls_copy_.data() + i;
       const long ld = ls_copy_.outerStride();
       for (int j = 0; j < known; ++j) out[project + j] = known_row[j * ld];
