@@ -88,6 +88,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
     v->setZero(n);
   eq_norm_.setZero(largest_eq);
+  eq_index_.assign(static_cast<std::size_t>(largest_eq) + 1, -1);
   eq_residual_.setZero(largest_eq);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
@@ -353,10 +354,19 @@ void HlspWorkspace::prepare_level(int k) {
     const int ne = lv.num_equalities();
     const auto A = lv.A();
     double* norm = eq_norm_.data();
-    for (int i = 0; i < ne; ++i) norm[i] = 0.0;
+    int* index = eq_index_.data();
+    for (int i = 0; i < ne; ++i) {
+      norm[i] = 0.0;
+      index[i] = -1;
+    }
+    // A row with one non-zero (a task on one variable) is marked by its column: its projection on
+    // a basis is a row of that basis. -2: more than one non-zero.
     for (int l = 0; l < num_variables_; ++l) {
       const double* col = A.data() + l * A.outerStride();
-      for (int i = 0; i < ne; ++i) norm[i] += col[i] * col[i];
+      for (int i = 0; i < ne; ++i) {
+        norm[i] += col[i] * col[i];
+        if (col[i] != 0.0) index[i] = index[i] == -1 ? l : -2;
+      }
     }
     for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
   }
@@ -626,13 +636,8 @@ void HlspWorkspace::factorize() {
   const int ne = lv.num_equalities();
   int m = 0;
   if (free_cols > 0) {
-    const auto A = lv.A();
-    double* row = work_.data();
     for (int i = 0; i < ne; ++i) {
-      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
-      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-      detail::project_row(row, num_variables_, rotated_.col(r).data(), rotated_.outerStride(),
-                          free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
+      project_equality(i, rotated_, r, free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
@@ -644,6 +649,25 @@ void HlspWorkspace::factorize() {
     }
   }
   refactor_least_squares(m);
+}
+
+// out[j·out_stride] = (equality row i) · basis[:, first + j] for j < columns.
+void HlspWorkspace::project_equality(int i, const Eigen::MatrixXd& basis, int first, int columns,
+                                     double* out, long out_stride) {
+  if (columns <= 0) return;
+  const auto A = problem_->level(level_).A();
+  const long ldb = basis.outerStride();
+  const double* b = basis.data() + first * ldb;
+  const int index = eq_index_[i];
+  if (index >= 0) {
+    const double a = A(i, index);
+    for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
+    return;
+  }
+  // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
+  double* row = work_.data();
+  for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+  detail::project_row(row, num_variables_, b, ldb, columns, out, out_stride);
 }
 
 // Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
@@ -1025,7 +1049,6 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
 void HlspWorkspace::fix_rows_in_basis(int count) {
   const int d = free_;
   if (count == 0 || d == 0) return;
-  const HlspLevel& lv = problem_->level(level_);
   // Any orthonormal basis of the free directions will do. The rotated basis of the level's last
   // factorisation is one, and the least-squares matrix already holds the equality rows in its
   // free columns: only the h hard columns are left to project.
@@ -1039,13 +1062,7 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
     if (id < 0) {
       // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
-      if (project > 0) {
-        const auto A = lv.A();
-        double* row = work_.data();
-        for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-        detail::project_row(row, num_variables_, source.data(), source.outerStride(), project, out,
-                            1);
-      }
+      project_equality(i, source, 0, project, out, 1);
       const double* known_row = ls_copy_.data() + i;
       const long ld = ls_copy_.outerStride();
       for (int j = 0; j < known; ++j) out[project + j] = known_row[j * ld];

@@ -52,6 +52,8 @@ class HlspWorkspace {
   void activate_violated_soft();
   void factorize();
   bool project_hard_row(int id, int r, double tolerance);
+  void project_equality(int i, const Eigen::MatrixXd& basis, int first, int columns, double* out,
+                        long out_stride);
   void remove_hard_row(int j);
   bool append_hard_row(int id);
   void compute_step();
@@ -110,6 +112,7 @@ class HlspWorkspace {
 
   // Geometry: x = point, columns 0..free_-1 of basis_ span the directions left by solved levels.
   Eigen::VectorXd eq_norm_;              // of the current level's equality rows
+  std::vector<int> eq_index_;            // the column of a row with one non-zero, else negative
   mutable Eigen::VectorXd eq_residual_;  // scratch for A x − b
   Eigen::VectorXd x_, x_start_, x_trial_, p_, p0_, xp_, g_, gz_, y_, z_, dz_, rhs_, res_, work_;
   Eigen::MatrixXd basis_;  // n × n, orthonormal columns
