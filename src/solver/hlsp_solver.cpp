@@ -8,8 +8,10 @@
 #include <Eigen/Householder>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ahqp::solver {
@@ -20,6 +22,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRoundingMultiplier = 1e-14;
 // Rounds of "add the violated hard rows and jump again" a warm start may take.
 constexpr int kWarmRepairs = 8;
+// Least-squares triangles with a larger diagonal ratio get one step of iterative refinement.
+constexpr double kRefineCondition = 1e4;
 
 int total_rows(const LevelCapacity& c) {
   return c.max_inequalities + c.max_bounds;
@@ -65,6 +69,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   row_lower_.setZero(total_rows_);
   row_upper_.setZero(total_rows_);
   row_norm_.setOnes(total_rows_);
+  row_bound_scale_.setZero(total_rows_);
   row_index_.assign(rows, -1);
   row_coefficient_.setOnes(total_rows_);
   dense_rows_.setZero(n, total_rows_);
@@ -83,6 +88,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   for (Eigen::VectorXd* v : {&x_, &x_start_, &x_trial_, &p_, &p0_, &xp_, &g_, &gz_, &y_, &z_, &dz_})
     v->setZero(n);
   eq_norm_.setZero(largest_eq);
+  eq_index_.assign(static_cast<std::size_t>(largest_eq) + 1, -1);
   eq_residual_.setZero(largest_eq);
   rhs_.setZero(largest_ls);
   res_.setZero(largest_ls);
@@ -152,70 +158,128 @@ void HlspWorkspace::row_axpy(int id, double scale, Eigen::VectorXd& v) const {
   }
 }
 
-double HlspWorkspace::row_scale(int id, double x_scale) const {
+double HlspWorkspace::interval_scale(double lower, double upper) {
   double bound = 0.0;
-  if (std::isfinite(row_lower_(id))) bound = std::abs(row_lower_(id));
-  if (std::isfinite(row_upper_(id))) bound = std::max(bound, std::abs(row_upper_(id)));
-  return row_norm_(id) * x_scale + bound;
-}
-
-double HlspWorkspace::row_violation(int id, double value) const {
-  if (value < row_lower_(id)) return row_lower_(id) - value;
-  if (value > row_upper_(id)) return value - row_upper_(id);
-  return 0.0;
+  if (std::isfinite(lower)) bound = std::abs(lower);
+  if (std::isfinite(upper)) bound = std::max(bound, std::abs(upper));
+  return bound;
 }
 
 // ---------------------------------------------------------------------------------------------
 // The solve: level by level; each level is a convex QP over the set its predecessors left.
 
-void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
-                          HlspResult& result) {
+HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
+                               HlspResult& result) {
   problem_ = &problem;
   settings_ = &settings;
   const int n = num_variables_;
   const int num_levels = problem.num_levels();
 
+  // One pass over the input copies the rows and screens them for what validate() refuses: the
+  // largest exponent field of every number read (all ones is NaN or ±Inf; an integer maximum,
+  // which vectorises) and one comparison chain per interval (false for a NaN bound). Only a
+  // problem that fails the screen goes through HlspProblem::validate(), which names the error.
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  std::uint64_t exponent = 0;
+  auto screen = [&](const double* data, long count) {
+    for (long i = 0; i < count; ++i)
+      exponent = std::max(exponent, std::bit_cast<std::uint64_t>(data[i]) & kExponent);
+  };
+  bool suspect = n < 1;
   std::fill(row_used_.begin(), row_used_.end(), 0);
+  std::fill(row_equal_.begin(), row_equal_.end(), 0);
   for (int k = 0; k < num_levels; ++k) {
     const HlspLevel& lv = problem.level(k);
     const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
-    for (int i = 0; i < lv.num_inequalities(); ++i) {
-      const int id = level_offset_[k] + i;
-      row_used_[id] = 1;
-      row_lower_(id) = lv.lower()(i);
-      row_upper_(id) = lv.upper()(i);
-      row_index_[id] = -1;
-      // A contiguous copy: rows of the column-major C are strided.
-      double* row = dense_rows_.col(id).data();
-      const double* source = lv.C().data() + i;
+    suspect = suspect || !(lv.damping >= 0.0 && lv.damping < kInf) || lv.A().cols() != n ||
+              lv.C().cols() != n;
+    {
+      const auto A = lv.A();
+      const int ne = lv.num_equalities();
+      if (A.outerStride() == ne) {
+        screen(A.data(), static_cast<long>(ne) * n);
+      } else {
+        for (int l = 0; l < n; ++l) screen(A.data() + l * A.outerStride(), ne);
+      }
+      screen(lv.b().data(), ne);
+    }
+    // Local pointers: a store through (unsigned) char may alias every member and every level
+    // field, which would otherwise be reloaded after each one.
+    unsigned char* used = row_used_.data();
+    unsigned char* equal = row_equal_.data();
+    int* index_of = row_index_.data();
+    double* row_lo = row_lower_.data();
+    double* row_up = row_upper_.data();
+    double* norm = row_norm_.data();
+    double* bound_scale = row_bound_scale_.data();
+    bool bad_interval = false;
+    {
+      const int ni = lv.num_inequalities();
+      const double* C = lv.C().data();
       const long stride = lv.C().outerStride();
-      for (int l = 0; l < n; ++l) row[l] = source[l * stride];
-      row_norm_(id) =
-          std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
+      const double* lower = lv.lower().data();
+      const double* upper = lv.upper().data();
+      double* rows = dense_rows_.data();
+      const long ld = dense_rows_.outerStride();
+      for (int i = 0; i < ni; ++i) {
+        const int id = level_offset_[k] + i;
+        const double lo = lower[i];
+        const double up = upper[i];
+        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf);
+        used[id] = 1;
+        row_lo[id] = lo;
+        row_up[id] = up;
+        equal[id] = lo == up ? 1 : 0;
+        index_of[id] = -1;
+        // A contiguous copy: rows of the column-major C are strided.
+        double* row = rows + id * ld;
+        for (int l = 0; l < n; ++l) row[l] = C[i + l * stride];
+        screen(row, n);
+        norm[id] =
+            std::max(std::sqrt(detail::dot(row, row, n)), std::numeric_limits<double>::min());
+        bound_scale[id] = interval_scale(lo, up);
+      }
     }
-    for (int i = 0; i < lv.num_bounds(); ++i) {
-      const int id = level_offset_[k] + c.max_inequalities + i;
-      const double a = lv.bound_coefficient()(i);
-      double lo = lv.bound_lower()(i);
-      double up = lv.bound_upper()(i);
-      row_used_[id] = 1;
-      row_lower_(id) = lo;
-      row_upper_(id) = up;
-      row_index_[id] = lv.bound_index()(i);
-      row_coefficient_(id) = a;
-      row_norm_(id) = std::abs(a);
+    {
+      const int nb = lv.num_bounds();
+      const int first = level_offset_[k] + c.max_inequalities;
+      const double* coefficient = lv.bound_coefficient().data();
+      const int* index = lv.bound_index().data();
+      const double* lower = lv.bound_lower().data();
+      const double* upper = lv.bound_upper().data();
+      double* row_coefficient = row_coefficient_.data();
+      for (int i = 0; i < nb; ++i) {
+        const int id = first + i;
+        const double a = coefficient[i];
+        const double lo = lower[i];
+        const double up = upper[i];
+        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf) || index[i] < 0 ||
+                       index[i] >= n || a == 0.0;
+        used[id] = 1;
+        row_lo[id] = lo;
+        row_up[id] = up;
+        equal[id] = lo == up ? 1 : 0;
+        index_of[id] = index[i];
+        row_coefficient[id] = a;
+        norm[id] = std::abs(a);
+        bound_scale[id] = interval_scale(lo, up);
+      }
     }
+    screen(lv.bound_coefficient().data(), lv.num_bounds());
+    suspect = suspect || bad_interval;
   }
-  for (int id = 0; id < total_rows_; ++id) {
-    row_fixed_[id] = 0;
-    side_[id] = 0;
-    row_equal_[id] = row_used_[id] != 0 && row_lower_(id) == row_upper_(id) ? 1 : 0;
+  if (suspect || exponent == kExponent) {
+    const HlspError error = problem.validate(&result.invalid_level);
+    if (error != HlspError::kNone) return error;
   }
+  std::fill(row_fixed_.begin(), row_fixed_.end(), 0);
+  std::fill(side_.begin(), side_.end(), 0);
 
   x_.setZero();
   basis_.setIdentity();
   free_ = n;
   num_active_hard_ = 0;
+  num_hard_ = 0;
   iterations_left_ = settings.max_iterations;
   result.status = HlspStatus::kOptimal;
   result.num_levels = num_levels;
@@ -238,10 +302,10 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     finish_level(k, report);
     solved = k + 1;
   }
+  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   for (int k = 0; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
-    report.violation = level_violation(k);
-    report.active_rows = level_active_rows(k);
+    report_rows(k, x_scale, report);
     if (k >= solved) {
       report.rank = 0;
       if (k > solved) {
@@ -251,9 +315,12 @@ void HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settin
     }
   }
   result.x = x_;
+  return HlspError::kNone;
 }
 
-double HlspWorkspace::level_violation(int k) const {
+// The level's violation ‖r_k(x)‖ and its rows at or beyond a bound, at the returned x (one dot
+// product per row for both).
+void HlspWorkspace::report_rows(int k, double x_scale, LevelReport& report) const {
   const HlspLevel& lv = problem_->level(k);
   double sum = 0.0;
   const int ne = lv.num_equalities();
@@ -264,53 +331,60 @@ double HlspWorkspace::level_violation(int k) const {
     sum += detail::dot(r, r, ne);
   }
   const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+  const double feasibility = settings_->feasibility_tolerance;
+  int active = 0;
   auto add = [&](int id) {
-    const double v = row_violation(id, row_dot(id, x_));
+    const double value = row_dot(id, x_);
+    const double v = row_violation(id, value);
     sum += v * v;
+    const double tol = feasibility * row_scale(id, x_scale);
+    if (value <= row_lower_(id) + tol || value >= row_upper_(id) - tol) ++active;
   };
   for (int i = 0; i < lv.num_inequalities(); ++i) add(level_offset_[k] + i);
   for (int i = 0; i < lv.num_bounds(); ++i) add(level_offset_[k] + c.max_inequalities + i);
-  return std::sqrt(sum);
-}
-
-int HlspWorkspace::level_active_rows(int k) const {
-  const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
-  int count = 0;
-  for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
-    if (row_used_[id] == 0) continue;
-    const double v = row_dot(id, x_);
-    const double tol = settings_->feasibility_tolerance * row_scale(id, x_scale);
-    if (v <= row_lower_(id) + tol || v >= row_upper_(id) - tol) ++count;
-  }
-  return count;
+  report.violation = std::sqrt(sum);
+  report.active_rows = active;
 }
 
 void HlspWorkspace::prepare_level(int k) {
   level_ = k;
   const HlspLevel& lv = problem_->level(k);
   damping_ = lv.damping;
-  {
+  if (free_ > 0) {  // the norms serve the least squares and the fixing, none of which runs at 0
     const int ne = lv.num_equalities();
     const auto A = lv.A();
     double* norm = eq_norm_.data();
-    for (int i = 0; i < ne; ++i) norm[i] = 0.0;
+    int* index = eq_index_.data();
+    for (int i = 0; i < ne; ++i) {
+      norm[i] = 0.0;
+      index[i] = -1;
+    }
+    // A row with one non-zero (a task on one variable) is marked by its column: its projection on
+    // a basis is a row of that basis. -2: more than one non-zero.
     for (int l = 0; l < num_variables_; ++l) {
       const double* col = A.data() + l * A.outerStride();
-      for (int i = 0; i < ne; ++i) norm[i] += col[i] * col[i];
+      for (int i = 0; i < ne; ++i) {
+        norm[i] += col[i] * col[i];
+        if (col[i] != 0.0) index[i] = index[i] == -1 ? l : -2;
+      }
     }
     for (int i = 0; i < ne; ++i) norm[i] = std::sqrt(norm[i]);
   }
-  num_hard_ = 0;
-  for (int id = 0; id < level_offset_[k]; ++id) {
-    if (row_used_[id] != 0 && row_fixed_[id] == 0) hard_ids_[num_hard_++] = id;
-  }
-  num_soft_ = 0;
+  // hard_ids_ (the unfixed rows of the levels above, ascending) is extended by finish_level.
+  // Local pointers: a store through signed char may alias every member, which would otherwise
+  // be reloaded after each one (the same in the loops below that write side_).
+  signed char* side = side_.data();
+  const unsigned char* used = row_used_.data();
+  const unsigned char* equal = row_equal_.data();
+  int* soft = soft_ids_.data();
+  int count = 0;
   for (int id = level_offset_[k]; id < level_offset_[k + 1]; ++id) {
-    if (row_used_[id] != 0) {
-      soft_ids_[num_soft_++] = id;
-      side_[id] = row_equal_[id] != 0 ? 1 : 0;
+    if (used[id] != 0) {
+      soft[count++] = id;
+      side[id] = equal[id] != 0 ? 1 : 0;
     }
   }
+  num_soft_ = count;
   x_start_ = x_;
   x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   factor_valid_ = false;
@@ -332,27 +406,35 @@ void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, in
 // problem it defines and keep its minimiser when it respects every other hard row.
 bool HlspWorkspace::try_warm_jump(int k) {
   const signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
-  for (int j = 0; j < num_active_hard_; ++j) {
-    saved_ids_[j] = active_hard_[j];
-    saved_sides_[j] = side_[active_hard_[j]];
+  signed char* side = side_.data();
+  int* active = active_hard_.data();
+  const int* hard = hard_ids_.data();
+  const int* soft = soft_ids_.data();
+  const unsigned char* equal = row_equal_.data();
+  const double* lower = row_lower_.data();
+  const double* upper = row_upper_.data();
+  const int saved_count = num_active_hard_;
+  saved_count_ = saved_count;
+  for (int j = 0; j < saved_count; ++j) {
+    saved_ids_[j] = active[j];
+    saved_sides_[j] = side[active[j]];
+    side[active[j]] = 0;
   }
-  saved_count_ = num_active_hard_;
-  const int saved_count = saved_count_;
-  for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
-  num_active_hard_ = 0;
-  for (int j = 0; j < num_hard_; ++j) {
-    const int id = hard_ids_[j];
+  int count = 0;
+  for (int j = 0, nh = num_hard_; j < nh; ++j) {
+    const int id = hard[j];
     const signed char s = warm[id];
-    if (s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id))) {
-      active_hard_[num_active_hard_++] = id;
-      side_[id] = s;
+    if (s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id])) {
+      active[count++] = id;
+      side[id] = s;
     }
   }
-  for (int j = 0; j < num_soft_; ++j) {
-    const int id = soft_ids_[j];
-    if (row_equal_[id] != 0) continue;
+  num_active_hard_ = count;
+  for (int j = 0, ns = num_soft_; j < ns; ++j) {
+    const int id = soft[j];
+    if (equal[id] != 0) continue;
     const signed char s = warm[id];
-    side_[id] = s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id)) ? s : 0;
+    side[id] = s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id]) ? s : 0;
   }
   // The minimiser of that working set; hard rows it violates join the set on the violated side
   // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
@@ -554,13 +636,8 @@ void HlspWorkspace::factorize() {
   const int ne = lv.num_equalities();
   int m = 0;
   if (free_cols > 0) {
-    const auto A = lv.A();
-    double* row = work_.data();
     for (int i = 0; i < ne; ++i) {
-      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
-      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-      detail::project_row(row, num_variables_, rotated_.col(r).data(), rotated_.outerStride(),
-                          free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
+      project_equality(i, rotated_, r, free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
     }
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
@@ -572,6 +649,25 @@ void HlspWorkspace::factorize() {
     }
   }
   refactor_least_squares(m);
+}
+
+// out[j·out_stride] = (equality row i) · basis[:, first + j] for j < columns.
+void HlspWorkspace::project_equality(int i, const Eigen::MatrixXd& basis, int first, int columns,
+                                     double* out, long out_stride) {
+  if (columns <= 0) return;
+  const auto A = problem_->level(level_).A();
+  const long ldb = basis.outerStride();
+  const double* b = basis.data() + first * ldb;
+  const int index = eq_index_[i];
+  if (index >= 0) {
+    const double a = A(i, index);
+    for (int j = 0; j < columns; ++j) out[j * out_stride] = a * b[j * ldb + index];
+    return;
+  }
+  // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
+  double* row = work_.data();
+  for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
+  detail::project_row(row, num_variables_, b, ldb, columns, out, out_stride);
 }
 
 // Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
@@ -696,6 +792,8 @@ void HlspWorkspace::refactor_least_squares(int data_rows) {
     ls_rank_ = detail::pivoted_qr(ls_.topLeftCorner(m, free_cols), ls_tau_.data(), ls_perm_.data(),
                                   ls_weight_.data(), ls_tolerance_, work_.data());
   }
+  // The pivoted triangle's diagonal decreases: its first over its last entry estimates κ.
+  ls_condition_ = ls_rank_ > 0 ? std::abs(ls_(0, 0) / ls_(ls_rank_ - 1, ls_rank_ - 1)) : 1.0;
   factor_valid_ = true;
 }
 
@@ -806,11 +904,15 @@ void HlspWorkspace::compute_step() {
   }
   res_.head(m) = rhs_.head(m);
   solve_least_squares(rhs_, z_);
-  // One step of iterative refinement on the least-squares system.
-  detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
-                   res_.data());
-  solve_least_squares(res_, dz_);
-  z_.head(free_cols) += dz_.head(free_cols);
+  // One step of iterative refinement on the least-squares system, unless its triangle is well
+  // conditioned: Householder QR is backward stable, so the forward error is then at rounding
+  // level already (at most about κ²·u ≤ 1e-8 relative for κ ≤ kRefineCondition).
+  if (ls_condition_ > kRefineCondition) {
+    detail::gemv_add(m, free_cols, -1.0, ls_copy_.data(), ls_copy_.outerStride(), z_.data(),
+                     res_.data());
+    solve_least_squares(res_, dz_);
+    z_.head(free_cols) += dz_.head(free_cols);
+  }
   p_ = p0_;
   detail::gemv_add(n, free_cols, 1.0, rotated_.data() + h * ldr, ldr, z_.data(), p_.data());
 }
@@ -914,8 +1016,11 @@ int HlspWorkspace::worst_multiplier() {
 void HlspWorkspace::finish_level(int k, LevelReport& report) {
   const HlspLevel& lv = problem_->level(k);
   signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
-  for (int j = 0; j < num_hard_; ++j) warm[hard_ids_[j]] = side_[hard_ids_[j]];
-  for (int j = 0; j < num_soft_; ++j) warm[soft_ids_[j]] = side_[soft_ids_[j]];
+  const signed char* side = side_.data();
+  const int* hard = hard_ids_.data();
+  const int* soft = soft_ids_.data();
+  for (int j = 0, nh = num_hard_; j < nh; ++j) warm[hard[j]] = side[hard[j]];
+  for (int j = 0, ns = num_soft_; j < ns; ++j) warm[soft[j]] = side[soft[j]];
   warm_valid_[k] = 1;
 
   int count = 0;
@@ -935,26 +1040,36 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
   const int before = free_;
   fix_rows_in_basis(count);
   report.rank = before - free_;
+  // The level's rows left unfixed are hard rows of every level below.
+  for (int j = 0; j < num_soft_; ++j) {
+    if (row_fixed_[soft_ids_[j]] == 0) hard_ids_[num_hard_++] = soft_ids_[j];
+  }
 }
 
 void HlspWorkspace::fix_rows_in_basis(int count) {
   const int d = free_;
   if (count == 0 || d == 0) return;
-  const HlspLevel& lv = problem_->level(level_);
+  // Any orthonormal basis of the free directions will do. The rotated basis of the level's last
+  // factorisation is one, and the least-squares matrix already holds the equality rows in its
+  // free columns: only the h hard columns are left to project.
+  const bool rotated = hard_valid_;
+  const Eigen::MatrixXd& source = rotated ? rotated_ : basis_;
+  const int known = rotated && factor_valid_ && d > num_hard_rank_ ? d - num_hard_rank_ : 0;
+  const int project = d - known;
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
+    double* out = fix_qr_.col(c).data();
     if (id < 0) {
       // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
-      const auto A = lv.A();
-      double* row = work_.data();
-      for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
-      detail::project_row(row, num_variables_, basis_.data(), basis_.outerStride(), d,
-                          fix_qr_.col(c).data(), 1);
+      project_equality(i, source, 0, project, out, 1);
+      const double* known_row = ls_copy_.data() + i;
+      const long ld = ls_copy_.outerStride();
+      for (int j = 0; j < known; ++j) out[project + j] = known_row[j * ld];
       const double norm = eq_norm_(i);
       fix_weight_(c) = norm > 0.0 ? 1.0 / norm : 0.0;
     } else {
-      row_project(id, basis_, 0, d, fix_qr_.col(c).data(), 1);
+      row_project(id, source, 0, d, out, 1);
       fix_weight_(c) = 1.0 / row_norm_(id);
     }
   }
@@ -962,9 +1077,12 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
       detail::pivoted_qr(fix_qr_.topLeftCorner(d, count), fix_tau_.data(), fix_perm_.data(),
                          fix_weight_.data(), settings_->rank_tolerance, work_.data());
   if (rank == 0) return;
+  free_ = d - rank;
+  // No level below needs the basis when no direction is left or this is the last level.
+  if (rank == d || level_ + 1 >= problem_->num_levels()) return;
+  if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
   detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
   for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
-  free_ = d - rank;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -993,12 +1111,10 @@ const HlspResult& HlspSolver::solve(const HlspProblem& problem) {
                         ? HlspError::kSizeMismatch
                         : HlspError::kCapacityExceeded;
   }
-  if (result_.error == HlspError::kNone) result_.error = problem.validate(&result_.invalid_level);
-  if (result_.error != HlspError::kNone) {
-    result_.status = HlspStatus::kInvalidInput;
-  } else {
-    workspace_->solve(problem, settings_, result_);
-  }
+  // The workspace screens the input while it copies the rows and validates only on suspicion.
+  if (result_.error == HlspError::kNone)
+    result_.error = workspace_->solve(problem, settings_, result_);
+  if (result_.error != HlspError::kNone) result_.status = HlspStatus::kInvalidInput;
   result_.solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return result_;
