@@ -11,9 +11,15 @@
   container. The weld equalities hand-itemK are off; MujocoPlant::attach() switches one on.
   The hand does not collide with the boxes (contact excludes): a held box is kept by its weld,
   not by finger contacts (the fingers are fixed in models/panda/panda.xml).
+  Sparse constraint Jacobian: with the three free boxes nv = 25, and a contact row touches the
+  6 dofs of one or two boxes (or the arm's 7 for a held box), so MuJoCo's sparse Newton solver
+  builds and factors J'DJ faster than the dense one (which MuJoCo picks for nv < 60). The same
+  equations, solved to the same tolerance: the box-filling figures agree to rounding
+  (docs/scenarios.md, "Determinism and speed").
 -->
 <mujoco model="panda_box_filling">
   <include file="../panda/panda_robot.xml"/>
+  <option jacobian="sparse"/>
 
   <default>
     <default class="item">
