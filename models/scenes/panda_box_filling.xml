@@ -11,6 +11,10 @@
   container. The weld equalities hand-itemK are off; MujocoPlant::attach() switches one on.
   The hand does not collide with the boxes (contact excludes): a held box is kept by its weld,
   not by finger contacts (the fingers are fixed in models/panda/panda.xml).
+  Contact pairs: listed (collision="predefined", the <contact> section), the same set that
+  MuJoCo's broad phase and default filter would give, so that the broad phase is skipped: about
+  3 of the 8 us that the collision stage takes at the start keyframe. A geom added to this scene
+  needs its pairs listed (SceneFiles.BoxFillingPairsAreTheDefaultFilterSet names the missing ones).
   Sparse constraint Jacobian: with the three free boxes nv = 25, and a contact row touches the
   6 dofs of one or two boxes (or the arm's 7 for a held box), so MuJoCo's sparse Newton solver
   builds and factors J'DJ faster than the dense one (which MuJoCo picks for nv < 60). The same
@@ -19,7 +23,7 @@
 -->
 <mujoco model="panda_box_filling">
   <include file="../panda/panda_robot.xml"/>
-  <option jacobian="sparse"/>
+  <option jacobian="sparse" collision="predefined"/>
 
   <default>
     <default class="item">
@@ -65,6 +69,183 @@
     <exclude body1="hand" body2="item1"/>
     <exclude body1="hand" body2="item2"/>
     <exclude body1="hand" body2="item3"/>
+    <!-- Every geom pair that MuJoCo's default filter admits (contype/conaffinity, bodies not welded
+         together, not parent and child, not excluded above), in the order of MuJoCo 2.2.2's broad
+         phase (by body pair, then by geom): with collision="predefined" MuJoCo tests exactly these
+         and skips its broad phase, and the contacts come out as with it. friction: the element-wise
+         maximum of the two geoms' (MuJoCo's mixing); condim 3, solref, solimp, margin and gap are
+         the geoms' defaults. SceneFiles.BoxFillingPairsAreTheDefaultFilterSet checks the list. -->
+    <pair geom1="table" geom2="link1_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link1_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link2_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link2_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link3_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link3_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link4_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link4_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link5_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link5_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link5_c3" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link6_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link6_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="link7_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="hand_c1" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="hand_c2" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="hand_c3" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="table" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link0_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link1_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link2_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link3_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link4_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link5_c3" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link6_c2" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="item1_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="item2_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="link7_c1" geom2="item3_geom" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c1" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c1" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c1" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c1" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c1" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c2" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c2" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c2" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c2" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c2" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c3" geom2="container_floor" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c3" geom2="far_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c3" geom2="near_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c3" geom2="left_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="hand_c3" geom2="right_wall" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="container_floor" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="far_wall" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="near_wall" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="left_wall" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="right_wall" geom2="item1_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="container_floor" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="far_wall" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="near_wall" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="left_wall" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="right_wall" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="container_floor" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="far_wall" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="near_wall" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="left_wall" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="right_wall" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="item1_geom" geom2="item2_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="item1_geom" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
+    <pair geom1="item2_geom" geom2="item3_geom" friction="0.5 0.5 0.005 0.0001 0.0001"/>
   </contact>
 
   <equality>

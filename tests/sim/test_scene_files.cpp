@@ -7,9 +7,13 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace ahqp::sim {
 namespace {
@@ -68,6 +72,78 @@ TEST(SceneFiles, BoxFillingSceneHasTheContainerAndBoxesOfTheIssue) {
     EXPECT_LT((2.0 * geom_size(m, geom.c_str()) - Eigen::Vector3d(0.06, 0.08, 0.05)).norm(), 1e-12);
     EXPECT_NEAR(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, geom.c_str())], 0.5, 1e-12);
     EXPECT_GE(plant.find_grasp(item), 0);
+  }
+}
+
+// The box-filling scene lists its contact pairs (collision="predefined", no broad phase): they must
+// be exactly the geom pairs that MuJoCo's default filter admits, ordered by body pair as the broad
+// phase orders them (MuJoCo's compiler sorts the pairs so), with the parameters MuJoCo would mix
+// from the two geoms; then the contacts are those of the broad phase. A geom added without its
+// pairs would not collide: the failure prints the missing <pair> lines.
+TEST(SceneFiles, BoxFillingPairsAreTheDefaultFilterSet) {
+  MujocoPlant plant(scene_settings("panda_box_filling.xml"));
+  const mjModel* m = plant.mj_model();
+  ASSERT_EQ(m->opt.collision, mjCOL_PAIR);
+  ASSERT_EQ(m->opt.disableflags & mjDSBL_FILTERPARENT, 0);
+  std::vector<std::array<int, 2>> admitted;
+  for (int g1 = 0; g1 < m->ngeom; ++g1) {
+    for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
+      const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+      const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
+      if (w1 == w2) continue;
+      if (w1 != 0 && w2 != 0 && (m->body_parentid[w1] == w2 || m->body_parentid[w2] == w1)) {
+        continue;
+      }
+      if (!((m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+            (m->geom_contype[g2] & m->geom_conaffinity[g1]))) {
+        continue;
+      }
+      const int signature = ((std::min(b1, b2) + 1) << 16) + std::max(b1, b2) + 1;
+      if (std::find(m->exclude_signature, m->exclude_signature + m->nexclude, signature) !=
+          m->exclude_signature + m->nexclude) {
+        continue;
+      }
+      admitted.push_back({g1, g2});
+    }
+  }
+  std::vector<std::array<int, 2>> listed;
+  for (int p = 0; p < m->npair; ++p) {
+    listed.push_back({std::min(m->pair_geom1[p], m->pair_geom2[p]),
+                      std::max(m->pair_geom1[p], m->pair_geom2[p])});
+  }
+  std::sort(listed.begin(), listed.end());
+  const auto name = [&](int g) { return std::string(mj_id2name(m, mjOBJ_GEOM, g)); };
+  for (const auto& a : admitted) {
+    EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), a))
+        << "missing: <pair geom1=\"" << name(a[0]) << "\" geom2=\"" << name(a[1]) << "\" .../>";
+  }
+  EXPECT_EQ(listed, admitted);
+  for (int p = 0; p < m->npair; ++p) {
+    const int g1 = m->pair_geom1[p], g2 = m->pair_geom2[p];
+    const std::string what = name(g1) + " - " + name(g2);
+    if (p > 0) {
+      EXPECT_GE(m->pair_signature[p], m->pair_signature[p - 1]) << what;
+    }
+    // The two geoms share priority, solmix, solref, solimp, margin and gap, so MuJoCo's mix is
+    // theirs; condim and friction mix by the maximum.
+    EXPECT_EQ(m->geom_priority[g1], m->geom_priority[g2]) << what;
+    EXPECT_EQ(m->geom_solmix[g1], m->geom_solmix[g2]) << what;
+    for (int k = 0; k < mjNREF; ++k) {
+      EXPECT_EQ(m->geom_solref[mjNREF * g1 + k], m->geom_solref[mjNREF * g2 + k]) << what;
+      EXPECT_EQ(m->pair_solref[mjNREF * p + k], m->geom_solref[mjNREF * g1 + k]) << what;
+    }
+    for (int k = 0; k < mjNIMP; ++k) {
+      EXPECT_EQ(m->geom_solimp[mjNIMP * g1 + k], m->geom_solimp[mjNIMP * g2 + k]) << what;
+      EXPECT_EQ(m->pair_solimp[mjNIMP * p + k], m->geom_solimp[mjNIMP * g1 + k]) << what;
+    }
+    EXPECT_EQ(m->pair_margin[p], std::max(m->geom_margin[g1], m->geom_margin[g2])) << what;
+    EXPECT_EQ(m->pair_gap[p], std::max(m->geom_gap[g1], m->geom_gap[g2])) << what;
+    EXPECT_EQ(m->pair_dim[p], std::max(m->geom_condim[g1], m->geom_condim[g2])) << what;
+    const auto friction = [&](int k) {
+      return std::max(m->geom_friction[3 * g1 + k], m->geom_friction[3 * g2 + k]);
+    };
+    const double expected[5] = {friction(0), friction(0), friction(1), friction(2), friction(2)};
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(m->pair_friction[5 * p + k], expected[k]) << what;
   }
 }
 
