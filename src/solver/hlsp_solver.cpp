@@ -439,10 +439,15 @@ bool HlspWorkspace::try_warm_jump(int k) {
   // The minimiser of that working set; hard rows it violates join the set on the violated side
   // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
   // its working set at their bounds is a valid start: the multipliers then release what is wrong.
+  int factorized_rows = -1;
   for (int attempt = 0; attempt < kWarmRepairs; ++attempt) {
     factor_valid_ = false;
     hard_valid_ = false;
     factorize();
+    // The rows added last round all depended on the others (factorize() dropped them): the
+    // jump would repeat itself, the same rows violated, until the rounds run out.
+    if (num_active_hard_ == factorized_rows) break;
+    factorized_rows = num_active_hard_;
     compute_step();
     x_trial_ = x_ + p_;
     if (!x_trial_.allFinite()) break;
