@@ -439,15 +439,12 @@ bool HlspWorkspace::try_warm_jump(int k) {
   // The minimiser of that working set; hard rows it violates join the set on the violated side
   // and the jump is repeated (a few times at most). Any point that satisfies every hard row with
   // its working set at their bounds is a valid start: the multipliers then release what is wrong.
-  int factorized_rows = -1;
+  // The rows join the factorisation in place (one reflector each, one least-squares QR a
+  // round) instead of a refactorisation of the whole working set.
+  factor_valid_ = false;
+  hard_valid_ = false;
+  factorize();
   for (int attempt = 0; attempt < kWarmRepairs; ++attempt) {
-    factor_valid_ = false;
-    hard_valid_ = false;
-    factorize();
-    // The rows added last round all depended on the others (factorize() dropped them): the
-    // jump would repeat itself, the same rows violated, until the rounds run out.
-    if (num_active_hard_ == factorized_rows) break;
-    factorized_rows = num_active_hard_;
     compute_step();
     x_trial_ = x_ + p_;
     if (!x_trial_.allFinite()) break;
@@ -465,10 +462,20 @@ bool HlspWorkspace::try_warm_jump(int k) {
       x_ = x_trial_;
       return true;
     }
+    const int data_rows = ls_data_rows();
+    int added = 0;
     for (int j = 0; j < violated; ++j) {
-      active_hard_[num_active_hard_++] = kept_ids_[j];
       side_[kept_ids_[j]] = kept_sides_[j];
+      if (reflect_in_hard_row(kept_ids_[j], data_rows)) {
+        ++added;
+      } else {
+        side_[kept_ids_[j]] = 0;  // implied by the active rows: it stays at its bound anyway
+      }
     }
+    // All of them depended on the active rows: the jump would repeat itself, the same rows
+    // violated, until the rounds run out.
+    if (added == 0) break;
+    refactor_least_squares(data_rows);
   }
   for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
   num_active_hard_ = 0;
@@ -739,6 +746,21 @@ void HlspWorkspace::remove_hard_row(int j) {
 // matrix, whose first free column then leaves. False (nothing changed) when the row depends on
 // the active rows or the factorisation cannot take it; the caller refactorises.
 bool HlspWorkspace::append_hard_row(int id) {
+  const int data_rows = ls_data_rows();
+  if (!reflect_in_hard_row(id, data_rows)) return false;
+  refactor_least_squares(data_rows);
+  return true;
+}
+
+// The least-squares rows without the damping block.
+int HlspWorkspace::ls_data_rows() const {
+  const int free_cols = free_ - num_hard_rank_;
+  return ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? free_cols : 0);
+}
+
+// append_hard_row without the least-squares QR: the first `data_rows` rows of ls_copy_ are
+// updated, the caller refactorises them (once for several rows).
+bool HlspWorkspace::reflect_in_hard_row(int id, int data_rows) {
   const int d = free_;
   const int r = num_hard_rank_;
   if (r >= d || num_active_hard_ != r) return false;
@@ -750,14 +772,12 @@ bool HlspWorkspace::append_hard_row(int id) {
 
   const int old_cols = d - r;
   const int new_cols = old_cols - 1;
-  const int data_rows = ls_rows_ - (damping_ > 0.0 && ls_rows_ > 0 ? old_cols : 0);
   if (new_cols > 0 && data_rows > 0) {
     detail::reflect_right(ls_copy_.data(), ls_copy_.outerStride(), data_rows, old_cols, essential,
                           hard_tau_(r), work);
     for (int j = 0; j < new_cols; ++j)
       ls_copy_.col(j).head(data_rows) = ls_copy_.col(j + 1).head(data_rows);
   }
-  refactor_least_squares(data_rows);
   return true;
 }
 

@@ -56,6 +56,8 @@ class HlspWorkspace {
                         long out_stride);
   void remove_hard_row(int j);
   bool append_hard_row(int id);
+  bool reflect_in_hard_row(int id, int data_rows);
+  int ls_data_rows() const;
   void compute_step();
   int soft_position(int id) const;
   void refactor_least_squares(int data_rows);
