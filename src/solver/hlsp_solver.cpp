@@ -472,10 +472,43 @@ bool HlspWorkspace::try_warm_jump(int k) {
         side_[kept_ids_[j]] = 0;  // implied by the active rows: it stays at its bound anyway
       }
     }
-    // All of them depended on the active rows: the jump would repeat itself, the same rows
-    // violated, until the rounds run out.
-    if (added == 0) break;
-    refactor_least_squares(data_rows);
+    if (added > 0) {
+      refactor_least_squares(data_rows);
+      continue;
+    }
+    // All of them depend on the active rows, whose bounds force the violation: the first one,
+    // v = Σ c_j a_j (rows signed by their side, coordinates R c in the rotated basis), takes the
+    // place of an active row j with c_j > 0, which moving v back moves to its feasible side.
+    // A swap puts about one violated row right: with more of them than rounds left, the repair
+    // would only run out of rounds (a start from the level's starting point is cheaper).
+    const int h = num_hard_rank_;
+    if (h == 0 || h != num_active_hard_ || violated >= kWarmRepairs - attempt) break;
+    const int v = kept_ids_[0];
+    side_[v] = kept_sides_[0];
+    double* c = gz_.data();
+    row_project(v, rotated_, 0, h, c, 1);
+    if (side_[v] < 0) {
+      for (int j = 0; j < h; ++j) c[j] = -c[j];
+    }
+    detail::solve_upper(hard_qr_.data(), hard_qr_.outerStride(), h, c);
+    int leave = -1;
+    double largest = 0.0;
+    for (int j = 0; j < h; ++j) {
+      const double weight = c[j] * row_norm_(active_hard_[j]);
+      if (weight > largest && row_equal_[active_hard_[j]] == 0) {
+        largest = weight;
+        leave = j;
+      }
+    }
+    if (leave < 0 || !(largest > settings_->rank_tolerance * row_norm_(v))) {
+      side_[v] = 0;
+      break;
+    }
+    side_[active_hard_[leave]] = 0;
+    active_hard_[leave] = v;
+    factor_valid_ = false;
+    hard_valid_ = false;
+    factorize();
   }
   for (int j = 0; j < num_active_hard_; ++j) side_[active_hard_[j]] = 0;
   num_active_hard_ = 0;
