@@ -78,8 +78,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
       stack_(std::move(stack)),
       settings_(std::move(settings)),
       supervisor_(settings_.supervisor, 256, model.num_joints()),
-      lag_(model.num_joints()),
-      lag_coriolis_(Eigen::VectorXd::Zero(model.num_joints())) {
+      lag_(model.num_joints()) {
   const int n = model.num_joints();
   const tasks::VariableLayout layout = stack_.layout();
   if (layout.n != n || !layout.valid()) {
@@ -375,19 +374,16 @@ void Controller::integrate_references() {
 void Controller::supervise() {
   data_.e_q = (data_.context.q - data_.q_d).cwiseAbs().maxCoeff();
   const tasks::TickContext& c = data_.context;
-  bool switched = false;
   if (supervisor_.settings().expect_lag && supervisor_.behaviour() == Behaviour::kConstrained) {
-    // The lag of the unloaded arm behind this reference; in the free behaviour the person moves
-    // the arm and the reference follows it, so there is nothing to predict (held at zero).
-    lag_coriolis_ = c.m - c.g;
-    lag_.step(settings_.dt, c.H, lag_coriolis_, data_.ddq_d, data_.dq_d, settings_.K_qp,
-              settings_.K_qd, model_.joint_damping());
-    switched = supervisor_.update(data_.t, settings_.dt, c.q, data_.q_d, lag_.expected());
+    lag_.step(settings_.dt, c.H, c.m, c.g, data_.ddq_d, data_.dq_d, settings_.K_qp, settings_.K_qd,
+              model_.joint_damping());
   } else {
+    // In the free behaviour the person moves the arm and the reference follows it: there is
+    // nothing to predict, the lag is held at zero.
     lag_.reset();
-    switched = supervisor_.update(data_.t, settings_.dt, c.q, data_.q_d);
   }
-  if (switched) switch_behaviour(supervisor_.behaviour());
+  if (supervisor_.update(data_.t, settings_.dt, c.q, data_.q_d, lag_.expected()))
+    switch_behaviour(supervisor_.behaviour());
   data_.behaviour = supervisor_.behaviour();
 }
 

@@ -51,7 +51,7 @@ std::pair<double, double> compare(const Joint& j, const Reference& r) {
       dq += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
     const double t = k * dt;
-    lag.step(dt, H, zero, Eigen::VectorXd::Constant(1, r.ddq(t)),
+    lag.step(dt, H, zero, zero, Eigen::VectorXd::Constant(1, r.ddq(t)),
              Eigen::VectorXd::Constant(1, r.dq(t)), K_p, K_d, D);
     const double simulated = q - r.q(t);
     worst = std::max(worst, std::abs(lag.expected()(0) - simulated));
@@ -79,10 +79,10 @@ TEST(TrackingLag, AtRestOnTheReferenceThereIsNoLagAndResetClearsIt) {
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
   const Eigen::VectorXd K = Eigen::VectorXd::Constant(2, 100.0);
-  for (int k = 0; k < 100; ++k) lag.step(1e-3, H, zero, zero, zero, K, K, K);
+  for (int k = 0; k < 100; ++k) lag.step(1e-3, H, zero, zero, zero, zero, K, K, K);
   EXPECT_EQ(lag.expected().cwiseAbs().maxCoeff(), 0.0);
   const Eigen::VectorXd accel = Eigen::VectorXd::Constant(2, 5.0);
-  for (int k = 0; k < 100; ++k) lag.step(1e-3, H, zero, accel, zero, K, K, K);
+  for (int k = 0; k < 100; ++k) lag.step(1e-3, H, zero, zero, accel, zero, K, K, K);
   // Accelerating forwards, the arm lags behind: q − q_d < 0.
   EXPECT_LT(lag.expected().maxCoeff(), 0.0);
   lag.reset();
@@ -93,8 +93,9 @@ TEST(TrackingLag, ANonFiniteInputNeverCarriesOn) {
   TrackingLag lag(1);
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(1, 1);
   const Eigen::VectorXd one = Eigen::VectorXd::Ones(1);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(1);
   const Eigen::VectorXd nan = Eigen::VectorXd::Constant(1, std::nan(""));
-  lag.step(1e-3, H, one, nan, one, one, one, one);
+  lag.step(1e-3, H, one, zero, nan, one, one, one, one);
   EXPECT_TRUE(lag.expected().allFinite());
 }
 

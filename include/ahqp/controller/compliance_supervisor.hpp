@@ -98,7 +98,7 @@ class ComplianceSupervisor {
   int num_events_ = 0;
   Eigen::VectorXd error_;   // q − q_d − expected of the last tick
   Eigen::VectorXd none_;    // a zero expected lag
-  Eigen::VectorXd smooth_;  // q − q_d through a 0.1 s low-pass (its lag measures the rate)
+  Eigen::VectorXd smooth_;  // error_ through a 0.1 s low-pass (its lag measures the rate)
   Eigen::VectorXd offset_;  // the static offset o
   double deviation_ = 0.0;
 };

@@ -157,8 +157,7 @@ class Controller {
   Stack stack_;
   ControllerSettings settings_;
   ComplianceSupervisor supervisor_;
-  TrackingLag lag_;               // the q − q_d the reference motion explains (supervisor)
-  Eigen::VectorXd lag_coriolis_;  // C(q, q̇) q̇ = m − g, the lag model's input
+  TrackingLag lag_;  // the q − q_d the reference motion explains (supervisor)
   std::vector<solver::HlspProblem> problems_;  // two: the placement in use and the requested one
   std::vector<solver::HlspSolver> solvers_;
   int slot_ = 0;  // index of the placement in use in problems_/solvers_

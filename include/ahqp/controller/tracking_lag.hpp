@@ -13,8 +13,8 @@ namespace ahqp::controller {
 ///
 ///     H_ii ë + (K_d,i + D_i) ė + K_p,i e = (H q̈_d)_i + (C q̇)_i + D_i q̇_d,i,
 ///
-/// integrated with implicit Euler (stable for every Δt). D is the joint's viscous damping
-/// (the model file's; zero when it has none). expected() is the predicted q − q_d = −e.
+/// integrated with implicit Euler (stable for every Δt) for the lag l = q − q_d = −e. D is the
+/// joint's viscous damping (the model file's; zero when it has none); C(q, q̇) q̇ = m − g.
 class TrackingLag {
  public:
   explicit TrackingLag(int num_joints = 0);
@@ -22,10 +22,11 @@ class TrackingLag {
   /// Zero error and rate (the arm at rest on its reference). Never allocates.
   void reset();
 
-  /// One tick. H: n × n inertia; coriolis: C(q, q̇) q̇ (n); ddq_d, dq_d: the reference's
-  /// acceleration and velocity; K_p, K_d, D: n each. Never allocates.
+  /// One tick. H: n × n inertia; bias, gravity: m(q, q̇) and g(q) (n); ddq_d, dq_d: the
+  /// reference's acceleration and velocity; K_p, K_d, D: n each. Never allocates.
   void step(double dt, const Eigen::Ref<const Eigen::MatrixXd>& H,
-            const Eigen::Ref<const Eigen::VectorXd>& coriolis,
+            const Eigen::Ref<const Eigen::VectorXd>& bias,
+            const Eigen::Ref<const Eigen::VectorXd>& gravity,
             const Eigen::Ref<const Eigen::VectorXd>& ddq_d,
             const Eigen::Ref<const Eigen::VectorXd>& dq_d,
             const Eigen::Ref<const Eigen::VectorXd>& K_p,
@@ -33,12 +34,11 @@ class TrackingLag {
             const Eigen::Ref<const Eigen::VectorXd>& D);
 
   /// The predicted q − q_d (n).
-  const Eigen::VectorXd& expected() const { return expected_; }
+  const Eigen::VectorXd& expected() const { return lag_; }
 
  private:
-  Eigen::VectorXd error_;     // e = q_d − q
-  Eigen::VectorXd rate_;      // ė
-  Eigen::VectorXd expected_;  // −e
+  Eigen::VectorXd lag_;   // l = q − q_d
+  Eigen::VectorXd rate_;  // dl/dt
 };
 
 }  // namespace ahqp::controller
