@@ -5,11 +5,40 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
 namespace ahqp::solver::detail {
+
+/// The exponent field of a double: all ones is a NaN or ±Inf.
+inline constexpr std::uint64_t kExponentBits = 0x7ff0000000000000ULL;
+
+/// max(largest, the largest exponent field of n contiguous doubles): equal to kExponentBits when
+/// one of them is a NaN or ±Inf. An integer maximum, which vectorises (a floating-point sum would
+/// be one long dependency chain, and Eigen's allFinite() is slower on small strided blocks).
+inline std::uint64_t largest_exponent(const double* data, long n, std::uint64_t largest) {
+  for (long i = 0; i < n; ++i) {
+    largest = std::max(largest, std::bit_cast<std::uint64_t>(data[i]) & kExponentBits);
+  }
+  return largest;
+}
+
+/// The same over a column-major block (one loop when it is contiguous).
+template <typename Block>
+std::uint64_t largest_exponent(const Block& block, std::uint64_t largest) {
+  const auto rows = static_cast<long>(block.rows());
+  const auto cols = static_cast<long>(block.cols());
+  const auto stride = static_cast<long>(block.outerStride());
+  if (rows == stride || cols == 1) return largest_exponent(block.data(), rows * cols, largest);
+  for (long j = 0; j < cols; ++j)
+    largest = largest_exponent(block.data() + j * stride, rows, largest);
+  return largest;
+}
 
 /// Σ a[i]·b[i] over n contiguous entries. A plain loop cannot be vectorised without
 /// reassociating the sum (which the compiler may not do for doubles). With AVX-512: two

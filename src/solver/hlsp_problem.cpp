@@ -1,37 +1,18 @@
 #include <ahqp/solver/hlsp_problem.hpp>
 
+#include "dense_kernels.hpp"
+
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace ahqp::solver {
 
 namespace {
 
-// A double is finite when its exponent bits are not all ones. The largest exponent field over
-// the block is an integer maximum, which vectorises (a floating-point sum would be one long
-// dependency chain, and Eigen's allFinite() is slower still on these small strided blocks).
 template <typename Block>
 bool all_finite(const Block& block) {
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
-  const double* data = block.data();
-  auto rows = block.rows();
-  auto cols = block.cols();
-  const auto stride = block.outerStride();
-  if (rows == stride || cols == 1) {  // contiguous: one long loop instead of short columns
-    rows *= cols;
-    cols = 1;
-  }
-  std::uint64_t largest = 0;
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    const double* col = data + j * stride;
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      largest = std::max(largest, std::bit_cast<std::uint64_t>(col[i]) & kExponent);
-    }
-  }
-  return largest < kExponent;
+  return detail::largest_exponent(block, 0) < detail::kExponentBits;
 }
 
 // A bound pair is valid when neither is NaN, lower is not +inf, upper is not -inf, lower <= upper.

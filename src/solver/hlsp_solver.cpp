@@ -8,7 +8,6 @@
 #include <Eigen/Householder>
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -179,12 +178,12 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
   // largest exponent field of every number read (all ones is NaN or ±Inf; an integer maximum,
   // which vectorises) and one comparison chain per interval (false for a NaN bound). Only a
   // problem that fails the screen goes through HlspProblem::validate(), which names the error.
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
   std::uint64_t exponent = 0;
   auto screen = [&](const double* data, long count) {
-    for (long i = 0; i < count; ++i)
-      exponent = std::max(exponent, std::bit_cast<std::uint64_t>(data[i]) & kExponent);
+    exponent = detail::largest_exponent(data, count, exponent);
   };
+  // What check_interval() accepts (false for a NaN bound).
+  auto valid_interval = [](double lo, double up) { return lo <= up && lo < kInf && up > -kInf; };
   bool suspect = n < 1;
   std::fill(row_used_.begin(), row_used_.end(), 0);
   std::fill(row_equal_.begin(), row_equal_.end(), 0);
@@ -193,16 +192,8 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
     const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
     suspect = suspect || !(lv.damping >= 0.0 && lv.damping < kInf) || lv.A().cols() != n ||
               lv.C().cols() != n;
-    {
-      const auto A = lv.A();
-      const int ne = lv.num_equalities();
-      if (A.outerStride() == ne) {
-        screen(A.data(), static_cast<long>(ne) * n);
-      } else {
-        for (int l = 0; l < n; ++l) screen(A.data() + l * A.outerStride(), ne);
-      }
-      screen(lv.b().data(), ne);
-    }
+    exponent = detail::largest_exponent(lv.A(), exponent);
+    screen(lv.b().data(), lv.num_equalities());
     // Local pointers: a store through (unsigned) char may alias every member and every level
     // field, which would otherwise be reloaded after each one.
     unsigned char* used = row_used_.data();
@@ -225,7 +216,7 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
         const int id = level_offset_[k] + i;
         const double lo = lower[i];
         const double up = upper[i];
-        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf);
+        bad_interval = bad_interval || !valid_interval(lo, up);
         used[id] = 1;
         row_lo[id] = lo;
         row_up[id] = up;
@@ -253,8 +244,8 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
         const double a = coefficient[i];
         const double lo = lower[i];
         const double up = upper[i];
-        bad_interval = bad_interval || !(lo <= up && lo < kInf && up > -kInf) || index[i] < 0 ||
-                       index[i] >= n || a == 0.0;
+        bad_interval =
+            bad_interval || !valid_interval(lo, up) || index[i] < 0 || index[i] >= n || a == 0.0;
         used[id] = 1;
         row_lo[id] = lo;
         row_up[id] = up;
@@ -268,7 +259,7 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
     screen(lv.bound_coefficient().data(), lv.num_bounds());
     suspect = suspect || bad_interval;
   }
-  if (suspect || exponent == kExponent) {
+  if (suspect || exponent == detail::kExponentBits) {
     const HlspError error = problem.validate(&result.invalid_level);
     if (error != HlspError::kNone) return error;
   }
