@@ -105,6 +105,13 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   fix_tau_.setZero(std::max(largest_level, 1));
   fix_weight_.setOnes(std::max(largest_level, 1));
   fix_perm_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
+
+  snapshot_x_.setZero(n);
+  snapshot_basis_.setIdentity(n, n);
+  snapshot_side_.assign(rows, 0);
+  snapshot_active_hard_.assign(rows + 1, 0);
+  snapshot_hard_ids_.assign(rows + 1, 0);
+  snapshot_reports_.resize(static_cast<std::size_t>(std::max(max_levels_, 1)));
 }
 
 void HlspWorkspace::reset_warm_start() {
@@ -168,7 +175,8 @@ double HlspWorkspace::interval_scale(double lower, double upper) {
 // The solve: level by level; each level is a convex QP over the set its predecessors left.
 
 HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
-                               HlspResult& result) {
+                               HlspResult& result, int keep_levels, const HlspWorkspace* source) {
+  snapshot_levels_ = 0;
   problem_ = &problem;
   settings_ = &settings;
   const int n = num_variables_;
@@ -275,9 +283,14 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
   result.status = HlspStatus::kOptimal;
   result.num_levels = num_levels;
   result.iterations = 0;
+  result.resumed_levels = 0;
 
   int solved = 0;
-  for (int k = 0; k < num_levels; ++k) {
+  if (source != nullptr && can_resume_from(*source, problem)) {
+    resume_from(*source, result);
+    solved = source->snapshot_levels_;
+  }
+  for (int k = solved; k < num_levels; ++k) {
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     const int before = iterations_left_;
     restarted_cold_ = false;
@@ -292,6 +305,7 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
     }
     finish_level(k, report);
     solved = k + 1;
+    if (solved == keep_levels && solved < num_levels) take_snapshot(solved, result);
   }
   const double x_scale = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   for (int k = 0; k < num_levels; ++k) {
@@ -307,6 +321,76 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
   }
   result.x = x_;
   return HlspError::kNone;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The state between levels: after its first k levels a solve depends on nothing but x, the
+// basis of the directions left, the hard rows and their working set (and the budget left). Another
+// workspace of the same capacity, given a problem whose first k levels are the same, continues
+// from there.
+
+void HlspWorkspace::take_snapshot(int levels, const HlspResult& result) {
+  const int rows = level_offset_[levels];
+  snapshot_levels_ = levels;
+  snapshot_problem_ = problem_;
+  snapshot_settings_ = *settings_;
+  snapshot_x_ = x_;
+  snapshot_basis_.leftCols(free_) = basis_.leftCols(free_);
+  snapshot_free_ = free_;
+  std::copy_n(side_.begin(), rows, snapshot_side_.begin());
+  std::copy_n(active_hard_.begin(), num_active_hard_, snapshot_active_hard_.begin());
+  std::copy_n(hard_ids_.begin(), num_hard_, snapshot_hard_ids_.begin());
+  snapshot_num_active_hard_ = num_active_hard_;
+  snapshot_num_hard_ = num_hard_;
+  snapshot_iterations_ = result.iterations;
+  std::copy_n(result.levels.begin(), levels, snapshot_reports_.begin());
+}
+
+bool HlspWorkspace::can_resume_from(const HlspWorkspace& source, const HlspProblem& problem) const {
+  const int levels = source.snapshot_levels_;
+  if (levels == 0 || source.snapshot_problem_ == nullptr || levels > problem.num_levels() ||
+      source.num_variables_ != num_variables_ || source.level_offset_ != level_offset_ ||
+      !(source.snapshot_settings_ == *settings_)) {
+    return false;
+  }
+  // The kept levels must be the same, number for number (the problem they came from must not
+  // have changed since: HlspSolver::solve_resumed's contract).
+  auto same = [](const auto& a, const auto& b) { return a.size() == b.size() && a == b; };
+  for (int k = 0; k < levels; ++k) {
+    const HlspLevel& a = problem.level(k);
+    const HlspLevel& b = source.snapshot_problem_->level(k);
+    if (a.damping != b.damping || a.A().rows() != b.A().rows() || a.C().rows() != b.C().rows() ||
+        !same(a.A(), b.A()) || !same(a.b(), b.b()) || !same(a.C(), b.C()) ||
+        !same(a.lower(), b.lower()) || !same(a.upper(), b.upper()) ||
+        !same(a.bound_index(), b.bound_index()) ||
+        !same(a.bound_coefficient(), b.bound_coefficient()) ||
+        !same(a.bound_lower(), b.bound_lower()) || !same(a.bound_upper(), b.bound_upper())) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void HlspWorkspace::resume_from(const HlspWorkspace& source, HlspResult& result) {
+  const int levels = source.snapshot_levels_;
+  const int rows = level_offset_[levels];
+  x_ = source.snapshot_x_;
+  free_ = source.snapshot_free_;
+  basis_.leftCols(free_) = source.snapshot_basis_.leftCols(free_);
+  std::copy_n(source.snapshot_side_.begin(), rows, side_.begin());
+  num_active_hard_ = source.snapshot_num_active_hard_;
+  num_hard_ = source.snapshot_num_hard_;
+  std::copy_n(source.snapshot_active_hard_.begin(), num_active_hard_, active_hard_.begin());
+  std::copy_n(source.snapshot_hard_ids_.begin(), num_hard_, hard_ids_.begin());
+  // The kept levels count against this solve's budget as they would have in a solve of its own;
+  // result.iterations counts only the work done here.
+  iterations_left_ -= source.snapshot_iterations_;
+  std::copy_n(source.snapshot_reports_.begin(), levels, result.levels.begin());
+  // Their final working sets, so a later solve of this workspace on its own starts warm.
+  const auto warm_rows = static_cast<std::size_t>(levels) * static_cast<std::size_t>(total_rows_);
+  std::copy_n(source.warm_side_.begin(), warm_rows, warm_side_.begin());
+  std::copy_n(source.warm_valid_.begin(), levels, warm_valid_.begin());
+  result.resumed_levels = levels;
 }
 
 // The level's violation ‖r_k(x)‖ and its rows at or beyond a bound, at the returned x (one dot
@@ -1152,6 +1236,19 @@ void HlspSolver::reset_warm_start() {
 }
 
 const HlspResult& HlspSolver::solve(const HlspProblem& problem) {
+  return run(problem, 0, nullptr);
+}
+
+const HlspResult& HlspSolver::solve(const HlspProblem& problem, int keep_levels) {
+  return run(problem, keep_levels, nullptr);
+}
+
+const HlspResult& HlspSolver::solve_resumed(const HlspProblem& problem, const HlspSolver& source) {
+  return run(problem, 0, &source);
+}
+
+const HlspResult& HlspSolver::run(const HlspProblem& problem, int keep_levels,
+                                  const HlspSolver* source) {
   const auto start = std::chrono::steady_clock::now();
   result_.error = settings_.validate();
   result_.invalid_level = -1;
@@ -1162,7 +1259,8 @@ const HlspResult& HlspSolver::solve(const HlspProblem& problem) {
   }
   // The workspace screens the input while it copies the rows and validates only on suspicion.
   if (result_.error == HlspError::kNone)
-    result_.error = workspace_->solve(problem, settings_, result_);
+    result_.error = workspace_->solve(problem, settings_, result_, keep_levels,
+                                      source != nullptr ? source->workspace_.get() : nullptr);
   if (result_.error != HlspError::kNone) result_.status = HlspStatus::kInvalidInput;
   result_.solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

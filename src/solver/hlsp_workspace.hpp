@@ -19,8 +19,11 @@ class HlspWorkspace {
 
   /// Solves `problem` into `result`, or returns what HlspProblem::validate() finds wrong with it
   /// (the rows are screened while they are copied; result and warm start are then untouched).
-  /// Never allocates.
-  HlspError solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result);
+  /// With keep_levels > 0 the state after the first keep_levels levels is kept for another
+  /// workspace's resumed solve; with `source`, levels that match the state `source` kept are taken
+  /// from it instead of being solved again (see HlspSolver::solve_resumed). Never allocates.
+  HlspError solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result,
+                  int keep_levels = 0, const HlspWorkspace* source = nullptr);
   void reset_warm_start();
 
   bool fits(const HlspProblem& problem) const;
@@ -42,6 +45,11 @@ class HlspWorkspace {
     if (value > row_upper_(id)) return value - row_upper_(id);
     return 0.0;
   }
+
+  // --- the state between levels, for a resumed solve ---
+  void take_snapshot(int levels, const HlspResult& result);
+  bool can_resume_from(const HlspWorkspace& source, const HlspProblem& problem) const;
+  void resume_from(const HlspWorkspace& source, HlspResult& result);
 
   // --- one level ---
   bool solve_level(int k);
@@ -135,6 +143,21 @@ class HlspWorkspace {
   Eigen::MatrixXd fix_qr_;   // n × (largest row count of a level)
   Eigen::VectorXd fix_tau_, fix_weight_;
   std::vector<int> fix_perm_;
+
+  // The state after the first snapshot_levels_ levels of the last solve (0: none kept): what the
+  // next level starts from, the problem and settings it came from, and those levels' reports.
+  int snapshot_levels_ = 0;
+  const HlspProblem* snapshot_problem_ = nullptr;
+  HlspSettings snapshot_settings_;
+  Eigen::VectorXd snapshot_x_;
+  Eigen::MatrixXd snapshot_basis_;
+  int snapshot_free_ = 0;
+  std::vector<signed char> snapshot_side_;
+  std::vector<int> snapshot_active_hard_, snapshot_hard_ids_;
+  int snapshot_num_active_hard_ = 0;
+  int snapshot_num_hard_ = 0;
+  int snapshot_iterations_ = 0;  // iterations the kept levels took
+  std::vector<LevelReport> snapshot_reports_;
 };
 
 }  // namespace ahqp::solver

@@ -10,9 +10,13 @@
 
 #include "dense_hierarchy.hpp"
 
+#include <ahqp/solver/hlsp_result.hpp>
+
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace ahqp::solver::testing {
@@ -173,6 +177,35 @@ inline ReferenceSolution reference_solve(const DenseHierarchy& h) {
     }
   }
   return out;
+}
+
+// Compares the solver with the reference under check-hlsp's rule; returns an empty string or
+// what differs.
+inline std::string compare_with_reference(const DenseHierarchy& h, const HlspResult& result,
+                                          const ReferenceSolution& reference, bool x_unique) {
+  if (result.status != HlspStatus::kOptimal)
+    return "status " + std::string(to_string(result.status));
+  if (!result.x.allFinite()) return "non-finite x";
+  for (std::size_t k = 0; k < h.levels.size(); ++k) {
+    const double actual = dense_violation(h.levels[k], result.x);
+    const double expected = reference.violation[k];
+    const double scale = dense_scale(h.levels[k], reference.x);
+    const double allowed = std::max(1e-6 * std::max(scale, expected), 1e-12);
+    if (std::abs(actual - expected) > allowed) {
+      return "level " + std::to_string(k) + ": violation " + std::to_string(actual) +
+             ", reference " + std::to_string(expected);
+    }
+    if (std::abs(result.levels[k].violation - actual) > allowed) {
+      return "level " + std::to_string(k) + ": reported violation differs from x's";
+    }
+  }
+  if (x_unique) {
+    const double error = (result.x - reference.x).lpNorm<Eigen::Infinity>();
+    if (error > 1e-6 * std::max(1.0, reference.x.lpNorm<Eigen::Infinity>())) {
+      return "x differs by " + std::to_string(error);
+    }
+  }
+  return {};
 }
 
 }  // namespace ahqp::solver::testing

@@ -12,35 +12,6 @@ namespace {
 using testing::DenseHierarchy;
 using testing::RandomKind;
 
-// Compares the solver with the reference under check-hlsp's rule; returns an empty string or
-// what differs.
-std::string compare(const DenseHierarchy& h, const HlspResult& result,
-                    const testing::ReferenceSolution& reference, bool x_unique) {
-  if (result.status != HlspStatus::kOptimal)
-    return "status " + std::string(to_string(result.status));
-  if (!result.x.allFinite()) return "non-finite x";
-  for (std::size_t k = 0; k < h.levels.size(); ++k) {
-    const double actual = testing::dense_violation(h.levels[k], result.x);
-    const double expected = reference.violation[k];
-    const double scale = testing::dense_scale(h.levels[k], reference.x);
-    const double allowed = std::max(1e-6 * std::max(scale, expected), 1e-12);
-    if (std::abs(actual - expected) > allowed) {
-      return "level " + std::to_string(k) + ": violation " + std::to_string(actual) +
-             ", reference " + std::to_string(expected);
-    }
-    if (std::abs(result.levels[k].violation - actual) > allowed) {
-      return "level " + std::to_string(k) + ": reported violation differs from x's";
-    }
-  }
-  if (x_unique) {
-    const double error = (result.x - reference.x).lpNorm<Eigen::Infinity>();
-    if (error > 1e-6 * std::max(1.0, reference.x.lpNorm<Eigen::Infinity>())) {
-      return "x differs by " + std::to_string(error);
-    }
-  }
-  return {};
-}
-
 TEST(HlspSolverRandom, MatchesEnumeratingReferenceOnTenThousandProblems) {
   constexpr int kProblems = 10200;
   testing::RandomHierarchy generator(20261213u);
@@ -55,7 +26,7 @@ TEST(HlspSolverRandom, MatchesEnumeratingReferenceOnTenThousandProblems) {
     HlspSolver solver(problem.capacity());
     const HlspResult& result = solver.solve(problem);
     const testing::ReferenceSolution reference = testing::reference_solve(h);
-    const std::string why = compare(h, result, reference, regularise);
+    const std::string why = testing::compare_with_reference(h, result, reference, regularise);
     if (!why.empty()) {
       ++failures;
       ADD_FAILURE() << "problem " << i << " (kind " << static_cast<int>(kind) << "): " << why;

@@ -1,6 +1,7 @@
 // Real-time behaviour of HlspSolver::solve(): no allocation (Eigen's malloc guard and a global
 // operator new hook), with warm-started ticks whose row and level counts change; warm start gives
 // the cold answer; the iteration cap returns a finite point with kIterationLimit.
+#include "drifting_limits.hpp"
 #include "random_hierarchy.hpp"
 #include "reference_hlsp.hpp"
 
@@ -56,17 +57,7 @@ class DriftingStack {
     const bool target = (tick / 40) % 3 != 1;
     const int bounds = 13 - (tick / 25) % 4;
     problem.set_num_levels(tick % 50 == 49 ? 4 : 5);
-    HlspLevel& limits = problem.level(0);
-    limits.resize(0, 7, bounds);
-    for (int i = 0; i < bounds; ++i) {
-      limits.bound_index()(i) = i;
-      limits.bound_coefficient()(i) = 1.0;
-      limits.bound_lower()(i) = -0.3 - 0.1 * std::sin(t + i);
-      limits.bound_upper()(i) = 0.3 + 0.1 * std::cos(t + i);
-    }
-    limits.C() = G_;
-    limits.lower().setConstant(-1.5);
-    limits.upper().setConstant(1.5);
+    testing::fill_drifting_limits(t, bounds, G_, problem.level(0));
     HlspLevel& clik = problem.level(1);
     clik.resize(6, 0, 0);
     clik.A() = J_;

@@ -26,7 +26,10 @@ struct HlspResult {
   Eigen::VectorXd x;                   ///< the solution (n); never NaN
   std::vector<LevelReport> levels;     ///< one per level used by the solve
   int num_levels = 0;
-  int iterations = 0;     ///< total over the levels
+  int iterations = 0;  ///< total over the levels this solve worked on
+  /// Levels taken from another solver's state by HlspSolver::solve_resumed (their reports are
+  /// that solver's; 0 for a solve of its own).
+  int resumed_levels = 0;
   double solve_us = 0.0;  ///< wall time of the solve in microseconds
 };
 

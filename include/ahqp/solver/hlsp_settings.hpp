@@ -25,6 +25,7 @@ struct HlspSettings {
   int warm_changes_per_row = 2;
 
   HlspError validate() const;
+  bool operator==(const HlspSettings&) const = default;
 };
 
 }  // namespace ahqp::solver

@@ -24,6 +24,21 @@ class HlspSolver {
   /// prints. Invalid input gives status kInvalidInput with the error and level named.
   const HlspResult& solve(const HlspProblem& problem);
 
+  /// As solve(problem), and keeps the state the solve reached after its first `keep_levels`
+  /// levels (when it reaches them and more levels follow), so that another solver can continue
+  /// from there with solve_resumed().
+  const HlspResult& solve(const HlspProblem& problem, int keep_levels);
+
+  /// Solves `problem` whose first levels are the ones `source` kept the state of (its last solve,
+  /// with keep_levels): those levels are not solved again, the solve continues from `source`'s
+  /// state after them. This gives the optimum of the same hierarchy at the cost of the remaining
+  /// levels only; a stack transition, whose two problems differ only below the changed level,
+  /// is the use. Those levels are compared number for number with the problem `source` solved,
+  /// which must still exist unchanged; when they differ, when `source` kept nothing, or when the
+  /// two solvers' capacities or settings differ, this is a plain solve(problem).
+  /// result().resumed_levels says which happened. Never allocates, throws or prints.
+  const HlspResult& solve_resumed(const HlspProblem& problem, const HlspSolver& source);
+
   /// Forgets the warm-start information (the next solve starts cold).
   void reset_warm_start();
 
@@ -32,6 +47,8 @@ class HlspSolver {
   const HlspResult& result() const { return result_; }
 
  private:
+  const HlspResult& run(const HlspProblem& problem, int keep_levels, const HlspSolver* source);
+
   HlspSettings settings_;
   HlspResult result_;
   std::unique_ptr<HlspWorkspace> workspace_;
