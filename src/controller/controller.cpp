@@ -137,6 +137,14 @@ const solver::HlspResult& Controller::result() const {
   return solvers_[static_cast<std::size_t>(slot_)].result();
 }
 
+const solver::HlspProblem& Controller::requested_problem() const {
+  return problems_[static_cast<std::size_t>(1 - slot_)];
+}
+
+const solver::HlspResult& Controller::requested_result() const {
+  return solvers_[static_cast<std::size_t>(1 - slot_)].result();
+}
+
 robot::PayloadError Controller::set_payload(const robot::Payload& payload) {
   return robot_data_.set_payload(payload);
 }
@@ -216,6 +224,7 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
   data_.saturated = data_.rate_limited = false;
   data_.solve_us = 0.0;
   data_.solver_iterations = 0;
+  data_.shared_levels = 0;
   data_.status = TickStatus::kOk;
   if (data_.safe_state) {
     // Keep the model current when the measurement is usable, then hold.
@@ -305,8 +314,8 @@ bool Controller::assemble() {
     return false;
   }
   data_.in_transition = stack_.in_transition();
-  if (data_.in_transition &&
-      stack_.assemble(data_.context, true, problems_[1 - slot]) != solver::HlspError::kNone) {
+  if (data_.in_transition && stack_.assemble(data_.context, true, problems_[1 - slot],
+                                             &problems_[slot]) != solver::HlspError::kNone) {
     return false;
   }
   return true;
@@ -314,14 +323,19 @@ bool Controller::assemble() {
 
 bool Controller::solve() {
   const auto slot = static_cast<std::size_t>(slot_);
-  const solver::HlspResult& result = solvers_[slot].solve(problems_[slot]);
+  // During a transition the levels above the changed one are the same in both problems: the
+  // requested problem's solve continues from the state the first one kept after them.
+  const int shared = data_.in_transition ? stack_.first_changed_level() : 0;
+  const solver::HlspResult& result = solvers_[slot].solve(problems_[slot], shared);
   data_.solver_status = result.status;
   data_.solve_us += result.solve_us;
   data_.solver_iterations += result.iterations;
   if (result.status == solver::HlspStatus::kInvalidInput) return false;
   data_.chi = result.x;
   if (data_.in_transition) {
-    const solver::HlspResult& other = solvers_[1 - slot].solve(problems_[1 - slot]);
+    const solver::HlspResult& other =
+        solvers_[1 - slot].solve_resumed(problems_[1 - slot], solvers_[slot]);
+    data_.shared_levels = other.resumed_levels;
     data_.solve_us += other.solve_us;
     data_.solver_iterations += other.iterations;
     if (other.status == solver::HlspStatus::kInvalidInput) return false;

@@ -103,6 +103,14 @@ void Stack::advance(const tasks::TickContext& context) {
     if (fade_time_ > 0.0) {
       in_transition_ = true;
       progress_ = 0.0;
+      first_changed_level_ = num_levels();
+      for (std::size_t t = 0; t < tasks_.size(); ++t) {
+        const Placement& now = current_[t];
+        const Placement& next = target_[t];
+        if (now.writes() == next.writes() && (!now.writes() || now.level == next.level)) continue;
+        if (now.writes()) first_changed_level_ = std::min(first_changed_level_, now.level);
+        if (next.writes()) first_changed_level_ = std::min(first_changed_level_, next.level);
+      }
     } else {
       std::copy(target_.begin(), target_.end(), current_.begin());
       // An immediate switch keeps the slot: the problem in use is re-assembled in place.
@@ -139,11 +147,20 @@ int Stack::find_task(std::string_view name) const {
 }
 
 solver::HlspError Stack::assemble(const tasks::TickContext& context, bool requested,
-                                  solver::HlspProblem& problem) const {
-  const std::vector<Placement>& placements = requested && in_transition_ ? target_ : current_;
+                                  solver::HlspProblem& problem,
+                                  const solver::HlspProblem* in_use) const {
+  const bool requested_rows = requested && in_transition_;
+  const std::vector<Placement>& placements = requested_rows ? target_ : current_;
   const solver::HlspError levels_error = problem.set_num_levels(num_levels());
   if (levels_error != solver::HlspError::kNone) return levels_error;
-  for (int k = 0; k < num_levels(); ++k) {
+  const int copied = requested_rows && in_use != nullptr && in_use->num_levels() == num_levels()
+                         ? first_changed_level_
+                         : 0;
+  for (int k = 0; k < copied; ++k) {
+    const solver::HlspError error = problem.level(k).copy_rows(in_use->level(k));
+    if (error != solver::HlspError::kNone) return error;
+  }
+  for (int k = copied; k < num_levels(); ++k) {
     tasks::RowCounts used;
     for (std::size_t t = 0; t < tasks_.size(); ++t) {
       if (placements[t].writes() && placements[t].level == k) used += row_counts_[t];

@@ -59,6 +59,24 @@ HlspError HlspLevel::resize(int num_equalities, int num_inequalities, int num_bo
   return HlspError::kNone;
 }
 
+HlspError HlspLevel::copy_rows(const HlspLevel& other) {
+  if (other.A_.cols() != A_.cols()) return HlspError::kSizeMismatch;
+  const HlspError error =
+      resize(other.num_equalities(), other.num_inequalities(), other.num_bounds());
+  if (error != HlspError::kNone) return error;
+  A() = other.A();
+  b() = other.b();
+  C() = other.C();
+  lower() = other.lower();
+  upper() = other.upper();
+  bound_index() = other.bound_index();
+  bound_coefficient() = other.bound_coefficient();
+  bound_lower() = other.bound_lower();
+  bound_upper() = other.bound_upper();
+  damping = other.damping;
+  return HlspError::kNone;
+}
+
 HlspProblem::HlspProblem(const HlspCapacity& capacity)
     : capacity_(capacity),
       num_variables_(capacity.num_variables),

@@ -191,6 +191,11 @@ TEST(ClosedLoop, TransitionsAreSmoothByTheFadeAlone) {
   Eigen::VectorXd dq_prev = loop.dq;
   double worst = 0.0;
   int transitions = 0;
+  // The requested problem's solve continues from the levels above the changed one, which the
+  // solve of the problem in use kept: it must give what a solve of its own gives.
+  solver::HlspSolver own(controller.problem().capacity());
+  double worst_resumed = 0.0;
+  int resumed = 0;
   for (int k = 0; k < 6000; ++k) {
     switch (k) {
       case 400:  // mid-motion: the free behaviour's swap
@@ -220,6 +225,12 @@ TEST(ClosedLoop, TransitionsAreSmoothByTheFadeAlone) {
     }
     ASSERT_NO_FAULT(loop.step(), k);
     transitions += controller.data().in_transition ? 1 : 0;
+    if (controller.data().in_transition) {
+      resumed += controller.data().shared_levels == stack.first_changed_level() ? 1 : 0;
+      const Eigen::VectorXd& x = own.solve(controller.requested_problem()).x;
+      worst_resumed = std::max(
+          worst_resumed, (controller.requested_result().x - x).norm() / std::max(1.0, x.norm()));
+    }
     for (int i = 0; i < 7; ++i) {
       worst = std::max(worst, std::abs(loop.dq(i) - dq_prev(i)) / (limits.ddq_max(i) * 1e-3));
     }
@@ -227,6 +238,8 @@ TEST(ClosedLoop, TransitionsAreSmoothByTheFadeAlone) {
   }
   EXPECT_LE(worst, 1.0);
   EXPECT_GT(transitions, 5 * 400);  // every edit above faded
+  EXPECT_EQ(resumed, transitions);  // the levels above each change were solved once
+  EXPECT_LT(worst_resumed, 1e-9);
   EXPECT_EQ(controller.data().rate_limited_ticks, 0);
   EXPECT_EQ(controller.data().tau_saturated_ticks, 0);
 }

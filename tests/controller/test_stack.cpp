@@ -53,6 +53,48 @@ TEST(Stack, AssemblesEachLevelFromItsTasksInOrder) {
   EXPECT_EQ(stack.activate(42), StackError::kUnknownTask);
 }
 
+// During a transition the requested problem's levels above the change are the in-use problem's:
+// copied, they equal what writing them again gives.
+TEST(Stack, RequestedProblemSharesTheLevelsAboveTheFirstChange) {
+  const tasks::VariableLayout layout{tasks::Layout::kAugmented, 7, 6};
+  Stack stack(layout, 0.1);
+  const int a = stack.add_level("a");
+  const int b = stack.add_level("b");
+  const int c = stack.add_level("c");
+  const int reg = stack.add_task(std::make_shared<tasks::RegularisationTask>(2.0), a);
+  const int posture =
+      stack.add_task(std::make_shared<tasks::PostureTask>(Eigen::VectorXd::Ones(7), 1.0), b);
+  stack.add_task(
+      std::make_shared<tasks::RegularisationTask>(3.0, tasks::RegularisedPart::kJointVelocity,
+                                                  tasks::RegularisationMode::kMagnitude, "reg_c"),
+      c);
+  solver::HlspProblem in_use(stack.capacity()), written(stack.capacity()), copied(stack.capacity());
+  tasks::TickContext context(layout);
+  const robot::JointLimits limits = panda().limits();
+  context.limits = &limits;
+  context.q = Eigen::VectorXd::LinSpaced(7, -0.5, 0.5);
+  EXPECT_EQ(stack.first_changed_level(), 3);  // no transition
+  stack.move(posture, c);
+  stack.advance(context);
+  ASSERT_TRUE(stack.in_transition());
+  EXPECT_EQ(stack.first_changed_level(), b);
+  ASSERT_EQ(stack.assemble(context, false, in_use), solver::HlspError::kNone);
+  ASSERT_EQ(stack.assemble(context, true, written), solver::HlspError::kNone);
+  ASSERT_EQ(stack.assemble(context, true, copied, &in_use), solver::HlspError::kNone);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(copied.level(k).num_equalities(), written.level(k).num_equalities()) << k;
+    EXPECT_EQ(copied.level(k).A(), written.level(k).A()) << k;
+    EXPECT_EQ(copied.level(k).b(), written.level(k).b()) << k;
+  }
+  EXPECT_EQ(copied.level(a).A(), in_use.level(a).A());
+  EXPECT_EQ(copied.level(b).num_equalities(), 0);  // the posture rows left b ...
+  EXPECT_EQ(in_use.level(b).num_equalities(), 7);  // ... in the requested placement only
+  stack.finish_transition();
+  stack.remove(reg);  // a change in the first level: nothing is shared
+  stack.advance(context);
+  EXPECT_EQ(stack.first_changed_level(), a);
+}
+
 TEST(Stack, TransitionBlendsWithASmoothstepOverTheFadeTime) {
   const tasks::VariableLayout layout{tasks::Layout::kAugmented, 7, 6};
   Stack stack(layout, 0.1);

@@ -80,6 +80,9 @@ struct ControllerData {
   double solve_us = 0.0;  ///< sum over the problems solved this tick
   int solver_iterations = 0;
   bool in_transition = false;
+  /// During a transition: the levels of the requested problem not solved again but taken from
+  /// the solve of the one in use (the levels above the changed one; 0 outside a transition).
+  int shared_levels = 0;
   /// Inequality and bound rows of the hard level (level 0) on one of their bounds at χ.
   int active_hard_rows = 0;
 
@@ -133,6 +136,9 @@ class Controller {
   /// The problem of the placement in use, as assembled by the last tick.
   const solver::HlspProblem& problem() const;
   const solver::HlspResult& result() const;
+  /// During a transition: the problem of the requested placement, and its solve's result.
+  const solver::HlspProblem& requested_problem() const;
+  const solver::HlspResult& requested_result() const;
 
  private:
   /// The model at the measured (q, q̇) and the context rows read from it: x_a, J, H, m, g.

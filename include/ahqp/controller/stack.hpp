@@ -72,13 +72,20 @@ class Stack {
   /// Calls every task's advance() and steps the transition. Never allocates.
   void advance(const tasks::TickContext& context);
   /// Writes the rows of the placement in use (`requested` false) or of the requested placement
-  /// (`requested` true, during a transition) into `problem`, built from capacity(). Never
+  /// (`requested` true, during a transition) into `problem`, built from capacity(). With
+  /// `in_use`, the problem of the placement in use assembled this tick, the requested problem's
+  /// levels above first_changed_level() are copied from it instead of written again. Never
   /// allocates.
   solver::HlspError assemble(const tasks::TickContext& context, bool requested,
-                             solver::HlspProblem& problem) const;
+                             solver::HlspProblem& problem,
+                             const solver::HlspProblem* in_use = nullptr) const;
   bool in_transition() const { return in_transition_; }
   /// s ∈ [0, 1]: weight of the requested placement's solution (0 outside a transition).
   double blend() const;
+  /// During a transition, the first (highest-priority) level the placement in use and the
+  /// requested one write differently: the two problems' levels above it are the same, so the
+  /// controller solves them once. num_levels() outside a transition.
+  int first_changed_level() const { return in_transition_ ? first_changed_level_ : num_levels(); }
   /// Ends any transition at once (the requested placement is in use from now on).
   void finish_transition();
   /// Number of placement changes that have taken effect (transitions completed or immediate
@@ -113,6 +120,7 @@ class Stack {
   std::vector<Placement> current_, target_, requested_;
   bool in_transition_ = false;
   double progress_ = 0.0;  // transition progress in [0, 1]
+  int first_changed_level_ = 0;
   long placement_changes_ = 0;
 };
 

@@ -34,6 +34,10 @@ class HlspLevel {
   /// count is negative or above the capacity. Never allocates.
   HlspError resize(int num_equalities, int num_inequalities, int num_bounds);
 
+  /// Makes this level's used rows and damping those of `other` (whose row counts must fit this
+  /// level's capacity, else kCapacityExceeded and nothing changes). Never allocates.
+  HlspError copy_rows(const HlspLevel& other);
+
   int num_equalities() const { return num_equalities_; }
   int num_inequalities() const { return num_inequalities_; }
   int num_bounds() const { return num_bounds_; }
