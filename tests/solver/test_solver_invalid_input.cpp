@@ -128,6 +128,29 @@ TEST(HlspSolverInvalidInput, ProblemsLargerThanTheSolverAreRefused) {
   EXPECT_EQ(p.level(0).num_equalities(), 1);  // unchanged
 }
 
+TEST(HlspSolverInvalidInput, CopyingRowsChecksTheCapacityAndCopiesEveryField) {
+  const HlspProblem source = valid_problem();
+  HlspProblem copy(small_capacity());
+  copy.level(0).resize(0, 0, 0);
+  EXPECT_EQ(copy.level(0).copy_rows(source.level(0)), HlspError::kNone);
+  const HlspLevel& a = source.level(0);
+  const HlspLevel& c = copy.level(0);
+  EXPECT_EQ(c.A(), a.A());
+  EXPECT_EQ(c.b(), a.b());
+  EXPECT_EQ(c.C(), a.C());
+  EXPECT_EQ(c.lower(), a.lower());
+  EXPECT_EQ(c.upper(), a.upper());
+  EXPECT_EQ(c.bound_index(), a.bound_index());
+  EXPECT_EQ(c.bound_coefficient(), a.bound_coefficient());
+  EXPECT_EQ(c.bound_lower(), a.bound_lower());
+  EXPECT_EQ(c.bound_upper(), a.bound_upper());
+  // Level 1's capacity (2, 1, 0) has no room for level 0's bound row: nothing changes.
+  EXPECT_EQ(copy.level(1).copy_rows(source.level(0)), HlspError::kCapacityExceeded);
+  EXPECT_EQ(copy.level(1).num_equalities(), 2);
+  HlspProblem wider({4, {{1, 1, 1}}});
+  EXPECT_EQ(wider.level(0).copy_rows(source.level(0)), HlspError::kSizeMismatch);
+}
+
 TEST(HlspSolverInvalidInput, BadSettingsAreRefused) {
   HlspSettings settings;
   settings.rank_tolerance = -1.0;
