@@ -31,6 +31,7 @@ target_include_directories(fuzz_hlsp_json PRIVATE "${AHQP_SOURCE_DIR}/src/solver
 
 ahqp_add_fuzzer(fuzz_limits_yaml
   SOURCES fuzz_limits_yaml.cpp "${AHQP_SOURCE_DIR}/src/robot/limits_file.cpp"
+          "${AHQP_SOURCE_DIR}/src/robot/error_text.cpp"
   LIBS yaml-cpp)
 
 # The YAML readers of the controller configuration and of scenarios: only the reader's own source

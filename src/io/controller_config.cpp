@@ -1,6 +1,7 @@
 #include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/controller/default_stack.hpp>
 #include <ahqp/io/controller_config.hpp>
+#include <ahqp/robot/error_text.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
 #include <ahqp/tasks/clik_task.hpp>
 #include <ahqp/tasks/joint_limits_constraint.hpp>
@@ -21,14 +22,7 @@
 namespace ahqp::io {
 namespace {
 
-// Error messages stay on one line: a control character quoted from the file (a key with a
-// carriage return, yaml-cpp's "unknown escape character: <newline>") is shown as '?'.
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  }
-  return text;
-}
+using robot::one_line;
 
 // Reads one YAML document, remembering where each field came from for the error messages.
 class Reader {

@@ -1,4 +1,5 @@
 // Reads the limits file (YAML) of a robot model.
+#include <ahqp/robot/error_text.hpp>
 #include <ahqp/robot/limits_file.hpp>
 #include <ahqp/robot/robot_model.hpp>
 
@@ -108,15 +109,6 @@ LimitsFile read_checked(const std::filesystem::path& file) {
   if (root["tool_frame"]) result.tool_frame = root["tool_frame"].as<std::string>();
   if (root["flange_frame"]) result.flange_frame = root["flange_frame"].as<std::string>();
   return result;
-}
-
-// Error messages stay on one line: a control character quoted from the file (or from yaml-cpp's
-// own message, e.g. "unknown escape character: <newline>") is shown as '?'.
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  }
-  return text;
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ std::string name_or_empty(const mjModel* m, int type, int id) {
 }
 
 // MuJoCo's messages span lines; errors here are one line.
-std::string one_line(std::string text) {
+std::string mujoco_message(std::string text) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
   for (char& c : text) {
     if (c == '\n') c = ' ';
@@ -33,9 +33,9 @@ MjModelPtr load_mujoco_model(const std::filesystem::path& file) {
   std::array<char, 1024> error{};
   MjModelPtr model(mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size()));
   if (!model)
-    throw ModelError(file.string() + ": MuJoCo could not load it: " + one_line(error.data()));
+    throw ModelError(file.string() + ": MuJoCo could not load it: " + mujoco_message(error.data()));
   if (error[0] != '\0')
-    throw ModelError(file.string() + ": MuJoCo warning: " + one_line(error.data()));
+    throw ModelError(file.string() + ": MuJoCo warning: " + mujoco_message(error.data()));
   return model;
 }
 

@@ -1,3 +1,4 @@
+#include <ahqp/robot/error_text.hpp>
 #include <ahqp/scenario/scenario_file.hpp>
 
 #include <yaml-cpp/yaml.h>
@@ -12,14 +13,7 @@
 namespace ahqp::scenario {
 namespace {
 
-// Error messages stay on one line: a control character quoted from the file (a key with a
-// carriage return, yaml-cpp's "unknown escape character: <newline>") is shown as '?'.
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  }
-  return text;
-}
+using robot::one_line;
 
 // Reads one YAML file; every error names the file and the node's line and column.
 class Reader {
