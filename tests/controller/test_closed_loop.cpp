@@ -42,7 +42,9 @@ TEST(ClosedLoop, ClikConvergesToAReachableTarget) {
     const ControllerData& data = controller.data();
     const tasks::Vector6d e = tasks::pose_error(X_t, data.context.X_Wa);
     EXPECT_LT(e.head<3>().norm(), 1e-4) << "m = " << m;
-    if (m == 6) EXPECT_LT(e.tail<3>().norm(), 1e-3);
+    if (m == 6) {
+      EXPECT_LT(e.tail<3>().norm(), 1e-3);
+    }
     EXPECT_LT((data.X_Wd.translation() - X_t.translation()).norm(), 1e-4);
   }
 }
@@ -354,7 +356,9 @@ TEST(ClosedLoop, SafeStateBrakesWithinTheAccelerationAndJerkLimitsThenHolds) {
         ASSERT_GE(d.q_d(i), limits.q_min(i));
       }
       if (stopped_at < 0 && d.dq_d.isZero(0.0) && d.ddq_d.isZero(0.0)) stopped_at = k;
-      if (stopped_at >= 0) EXPECT_TRUE(d.dq_d.isZero(0.0)) << "moves again at +" << k;
+      if (stopped_at >= 0) {
+        EXPECT_TRUE(d.dq_d.isZero(0.0)) << "moves again at +" << k;
+      }
       q_d = d.q_d;
       dq_d = d.dq_d;
       ddq_d = d.ddq_d;
