@@ -48,12 +48,16 @@ nlohmann::ordered_json to_json(const ahqp::faults::SoakReport& r, bool details) 
                                              {"unhandled", r.unhandled_by_kind[k]},
                                              {"limit_violations", r.violations_by_kind[k]},
                                              {"switched", r.switched_by_kind[k]},
-                                             {"max_deviation", r.max_deviation_by_kind[k]}};
+                                             {"max_deviation", r.max_deviation_by_kind[k]},
+                                             {"tau_saturated_ticks", r.tau_saturated_by_kind[k]},
+                                             {"rate_limited_ticks", r.rate_limited_by_kind[k]}};
   }
   by_kind["none"] = {{"episodes", r.episodes - r.faults_injected},
                      {"limit_violations", r.violations_by_kind[0]},
                      {"switched", r.switched_by_kind[0]},
-                     {"max_deviation", r.max_deviation_by_kind[0]}};
+                     {"max_deviation", r.max_deviation_by_kind[0]},
+                     {"tau_saturated_ticks", r.tau_saturated_by_kind[0]},
+                     {"rate_limited_ticks", r.rate_limited_by_kind[0]}};
   out["faults"] = by_kind;
   out["violations_by_quantity"] = r.violations_by_quantity;
   out["violations_at_safe_state_entry"] = r.violations_at_safe_state_entry;

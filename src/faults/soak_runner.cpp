@@ -371,6 +371,8 @@ SoakReport run_soak(const SoakSettings& settings) {
     report.max_excess = std::max(report.max_excess, check.max_excess);
     report.tau_saturated_ticks += check.tau_saturated_ticks;
     report.rate_limited_ticks += check.rate_limited_ticks;
+    report.tau_saturated_by_kind[kind_index] += check.tau_saturated_ticks;
+    report.rate_limited_by_kind[kind_index] += check.rate_limited_ticks;
     for (const analysis::LimitViolation& v : check.violations) {
       if (report.violation_examples.size() >= 20) break;
       report.violation_examples.push_back(

@@ -87,6 +87,10 @@ TEST_P(EachFault, EndsInItsDocumentedState) {
   } else {
     EXPECT_EQ(report.safe_state_entries, 0);
   }
+  // Every episode is of this kind: its share of the output stage's engagements is all of them.
+  const auto kind = static_cast<std::size_t>(GetParam());
+  EXPECT_EQ(report.tau_saturated_by_kind[kind], report.tau_saturated_ticks);
+  EXPECT_EQ(report.rate_limited_by_kind[kind], report.rate_limited_ticks);
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, EachFault,

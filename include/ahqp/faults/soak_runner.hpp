@@ -70,6 +70,9 @@ struct SoakReport {
   /// spent in the constrained behaviour outside a safe state: its distance to the threshold is the
   /// margin against a switch nobody asked for.
   std::array<double, kNumEpisodeFaults> max_deviation_by_kind{};
+  /// tau_saturated_ticks and rate_limited_ticks of each kind's episodes (they sum to the totals).
+  std::array<long, kNumEpisodeFaults> tau_saturated_by_kind{};
+  std::array<long, kNumEpisodeFaults> rate_limited_by_kind{};
   /// Limit violations by quantity (q_d, dq_d, ddq_d, dddq_d, tau, dtau, xdot_d_linear, …).
   std::map<std::string, long> violations_by_quantity;
   /// Violations on the tick a safe state latched or the one after (the latch's own step).
