@@ -176,7 +176,6 @@ double HlspWorkspace::interval_scale(double lower, double upper) {
 
 HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& settings,
                                HlspResult& result, int keep_levels, const HlspWorkspace* source) {
-  snapshot_levels_ = 0;
   problem_ = &problem;
   settings_ = &settings;
   const int n = num_variables_;
@@ -349,9 +348,16 @@ void HlspWorkspace::take_snapshot(int levels, const HlspResult& result) {
 bool HlspWorkspace::can_resume_from(const HlspWorkspace& source, const HlspProblem& problem) const {
   const int levels = source.snapshot_levels_;
   if (levels == 0 || source.snapshot_problem_ == nullptr || levels > problem.num_levels() ||
-      source.num_variables_ != num_variables_ || source.level_offset_ != level_offset_ ||
+      source.num_variables_ != num_variables_ || source.max_levels_ != max_levels_ ||
       !(source.snapshot_settings_ == *settings_)) {
     return false;
+  }
+  // The same row ids: general then bound rows per level (the equality capacity does not matter).
+  for (std::size_t k = 0; k < capacity_.size(); ++k) {
+    if (source.capacity_[k].max_inequalities != capacity_[k].max_inequalities ||
+        source.capacity_[k].max_bounds != capacity_[k].max_bounds) {
+      return false;
+    }
   }
   // The kept levels must be the same, number for number (the problem they came from must not
   // have changed since: HlspSolver::solve_resumed's contract).
@@ -1250,6 +1256,7 @@ const HlspResult& HlspSolver::solve_resumed(const HlspProblem& problem, const Hl
 const HlspResult& HlspSolver::run(const HlspProblem& problem, int keep_levels,
                                   const HlspSolver* source) {
   const auto start = std::chrono::steady_clock::now();
+  workspace_->drop_snapshot();  // also when the solve below is refused: its state is not kept
   result_.error = settings_.validate();
   result_.invalid_level = -1;
   if (result_.error == HlspError::kNone && !workspace_->fits(problem)) {

@@ -20,11 +20,14 @@ class HlspWorkspace {
   /// Solves `problem` into `result`, or returns what HlspProblem::validate() finds wrong with it
   /// (the rows are screened while they are copied; result and warm start are then untouched).
   /// With keep_levels > 0 the state after the first keep_levels levels is kept for another
-  /// workspace's resumed solve; with `source`, levels that match the state `source` kept are taken
-  /// from it instead of being solved again (see HlspSolver::solve_resumed). Never allocates.
+  /// workspace's resumed solve (the caller drops the previous one first); with `source`, levels
+  /// that match the state `source` kept are taken from it instead of being solved again (see
+  /// HlspSolver::solve_resumed). Never allocates.
   HlspError solve(const HlspProblem& problem, const HlspSettings& settings, HlspResult& result,
                   int keep_levels = 0, const HlspWorkspace* source = nullptr);
   void reset_warm_start();
+  /// Forgets the state a solve kept for resumed solves.
+  void drop_snapshot() { snapshot_levels_ = 0; }
 
   bool fits(const HlspProblem& problem) const;
 

@@ -44,6 +44,8 @@ TEST(HlspSolverResumed, RandomPairsGiveThePlainSolveAndTheReferenceOptimum) {
   testing::RandomHierarchy generator(20261222u);
   int resumed = 0;
   int off_reference = 0;
+  int budget_cases = 0;
+  int limited = 0;  // budget cases that end at the iteration limit
   for (int i = 0; i < kPairs; ++i) {
     const auto kind = static_cast<RandomKind>(i % testing::kNumRandomKinds);
     const bool regularise = (i / testing::kNumRandomKinds) % 2 == 0;
@@ -75,6 +77,25 @@ TEST(HlspSolverResumed, RandomPairsGiveThePlainSolveAndTheReferenceOptimum) {
       EXPECT_EQ(result_b.levels[k].violation, plain_b.levels[k].violation) << "pair " << i;
       EXPECT_EQ(result_b.levels[k].rank, plain_b.levels[k].rank) << "pair " << i;
     }
+    // The shared levels' active-set changes count against the resumed solve's budget: with the
+    // budget the plain solve needs, and one less, both end alike.
+    for (const int budget : {plain_b.iterations + 1, plain_b.iterations}) {
+      if (budget < 1) continue;
+      HlspSettings capped;
+      capped.max_iterations = budget;
+      HlspSolver capped_first(problem_a.capacity(), capped);
+      HlspSolver capped_second(problem_b.capacity(), capped);
+      HlspSolver capped_alone(problem_b.capacity(), capped);
+      capped_first.solve(problem_a, shared);
+      const HlspResult& resumed_capped = capped_second.solve_resumed(problem_b, capped_first);
+      const HlspResult& plain_capped = capped_alone.solve(problem_b);
+      if (resumed_capped.resumed_levels == 0) continue;
+      ++budget_cases;
+      limited += plain_capped.status == HlspStatus::kIterationLimit ? 1 : 0;
+      ASSERT_EQ(resumed_capped.status, plain_capped.status)
+          << "pair " << i << ", budget " << budget;
+      ASSERT_EQ(resumed_capped.x, plain_capped.x) << "pair " << i << ", budget " << budget;
+    }
     // The independent check. These perturbed pairs include badly scaled levels whose optimum is
     // flat within the tolerance, where solver and reference may pick points a rounding apart in
     // a higher level and so differ in a lower one; HlspSolverRandom bounds those for the solver.
@@ -87,6 +108,8 @@ TEST(HlspSolverResumed, RandomPairsGiveThePlainSolveAndTheReferenceOptimum) {
     }
   }
   EXPECT_LE(off_reference, kPairs / 1000);
+  EXPECT_GT(limited, kPairs / 20);
+  EXPECT_GT(budget_cases - limited, kPairs / 20);
   EXPECT_GT(resumed, kPairs / 2);
 }
 
@@ -162,10 +185,22 @@ TEST(HlspSolverResumed, DriftingTransitionMatchesSeparateSolvesWithoutAllocating
   EXPECT_EQ(resumed, 400);
   EXPECT_GT(active, 50);  // the shared limits are active: the kept working set matters
   EXPECT_LT(worst, 1e-9);
-  // After the transition the second solver goes on alone, warm from the levels it was handed.
-  const HlspResult& after = second.solve(with_target[399]);
-  EXPECT_EQ(after.status, HlspStatus::kOptimal);
-  EXPECT_LT((after.x - first.result().x).lpNorm<Eigen::Infinity>(), 1e-9);
+  // After the transition the second solver goes on alone, warm from the shared levels' working
+  // sets it was handed: on the next tick its levels take the changes of a solver that solved them
+  // itself all along, not those of a cold start.
+  HlspSolver cold(capacity);
+  HlspProblem next_tick(capacity), unused(capacity);
+  pair.fill(400, next_tick, unused);
+  const HlspResult& after = second.solve(next_tick);
+  const HlspResult& warm = first.solve(next_tick);
+  const HlspResult& from_cold = cold.solve(next_tick);
+  ASSERT_EQ(after.status, HlspStatus::kOptimal);
+  EXPECT_LT((after.x - warm.x).lpNorm<Eigen::Infinity>(), 1e-9);
+  const auto shared_changes = [](const HlspResult& r) {
+    return r.levels[0].iterations + r.levels[1].iterations;
+  };
+  EXPECT_EQ(shared_changes(after), shared_changes(warm));
+  EXPECT_LT(shared_changes(warm), shared_changes(from_cold));  // else this would show nothing
 }
 
 TEST(HlspSolverResumed, FallsBackToAPlainSolveWhenTheStateDoesNotApply) {
@@ -203,6 +238,23 @@ TEST(HlspSolverResumed, FallsBackToAPlainSolveWhenTheStateDoesNotApply) {
   first.solve(a, 2);
   EXPECT_EQ(elsewhere.solve_resumed(b, first).resumed_levels, 0);
   EXPECT_LT((elsewhere.result().x - expected).lpNorm<Eigen::Infinity>(), 1e-9);
+
+  // The same number of rows per level, split differently between general and bound rows: the
+  // row ids differ, so the kept working set would name other rows.
+  HlspCapacity split_a = capacity, split_b = capacity;
+  split_a.levels[0] = {0, 7, 14};
+  split_b.levels[0] = {0, 8, 13};
+  HlspSolver first_split(split_a), second_split(split_b);
+  first_split.solve(a, 2);
+  EXPECT_EQ(second_split.solve_resumed(b, first_split).resumed_levels, 0);
+  EXPECT_LT((second_split.result().x - expected).lpNorm<Eigen::Infinity>(), 1e-9);
+
+  // A refused solve keeps nothing, not even the state of the solve before it.
+  first.solve(a, 2);
+  first.settings().max_iterations = 0;
+  EXPECT_EQ(first.solve(a, 2).status, HlspStatus::kInvalidInput);
+  first.settings() = second.settings();
+  EXPECT_EQ(second.solve_resumed(b, first).resumed_levels, 0);
 }
 
 }  // namespace

@@ -33,10 +33,13 @@ class HlspSolver {
   /// with keep_levels): those levels are not solved again, the solve continues from `source`'s
   /// state after them. This gives the optimum of the same hierarchy at the cost of the remaining
   /// levels only; a stack transition, whose two problems differ only below the changed level,
-  /// is the use. Those levels are compared number for number with the problem `source` solved,
-  /// which must still exist unchanged; when they differ, when `source` kept nothing, or when the
-  /// two solvers' capacities or settings differ, this is a plain solve(problem).
-  /// result().resumed_levels says which happened. Never allocates, throws or prints.
+  /// is the use. Those levels are compared number for number with the problem `source` solved.
+  /// That problem object must still exist, unchanged since that solve: the comparison reads it,
+  /// and if it was edited since, it would compare against the edit, not against what the kept
+  /// state came from. When the levels differ, when `source` kept nothing (or its last solve was
+  /// refused), or when the two solvers' settings or their capacities' inequality or bound rows
+  /// differ, this is a plain solve(problem). result().resumed_levels says which happened. Never
+  /// allocates, throws or prints.
   const HlspResult& solve_resumed(const HlspProblem& problem, const HlspSolver& source);
 
   /// Forgets the warm-start information (the next solve starts cold).
