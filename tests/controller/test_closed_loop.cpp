@@ -216,8 +216,8 @@ TEST(ClosedLoop, TransitionsAreSmoothByTheFadeAlone) {
       case 2600:
         stack.insert(ids.posture, stack.find_level("posture"));
         break;
-      case 3400:  // move the posture task above the target, then back
-        stack.move(ids.posture, stack.find_level("target") - 0);
+      case 3400:  // move the posture task up into the target's level, then back
+        stack.move(ids.posture, stack.find_level("target"));
         break;
       case 4200:
         stack.move(ids.posture, stack.find_level("posture"));

@@ -6,8 +6,12 @@
 #include <ahqp/solver/hlsp_solver.hpp>
 #include <ahqp/tasks/posture_task.hpp>
 #include <ahqp/tasks/regularisation_task.hpp>
+#include <ahqp/tasks/target_task.hpp>
 
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <vector>
 
 namespace ahqp::controller {
 namespace {
@@ -93,6 +97,74 @@ TEST(Stack, RequestedProblemSharesTheLevelsAboveTheFirstChange) {
   stack.remove(reg);  // a change in the first level: nothing is shared
   stack.advance(context);
   EXPECT_EQ(stack.first_changed_level(), a);
+}
+
+// Every used row, bound and damping of every level equal.
+bool same_rows(const solver::HlspProblem& a, const solver::HlspProblem& b) {
+  if (a.num_levels() != b.num_levels()) return false;
+  for (int k = 0; k < a.num_levels(); ++k) {
+    const solver::HlspLevel& x = a.level(k);
+    const solver::HlspLevel& y = b.level(k);
+    if (x.num_equalities() != y.num_equalities() || x.num_inequalities() != y.num_inequalities() ||
+        x.num_bounds() != y.num_bounds() || x.damping != y.damping || x.A() != y.A() ||
+        x.b() != y.b() || x.C() != y.C() || x.lower() != y.lower() || x.upper() != y.upper() ||
+        x.bound_index() != y.bound_index() || x.bound_coefficient() != y.bound_coefficient() ||
+        x.bound_lower() != y.bound_lower() || x.bound_upper() != y.bound_upper()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The same on the shipped Panda stack, whose hard and torque levels hold bound and general
+// inequality rows, at a state the controller reached, for each kind of edit.
+TEST(Stack, CopiedLevelsEqualTheWrittenOnesForEveryKindOfEdit) {
+  DefaultStackIds ids;
+  Controller controller(panda(), make_default_stack(panda(), DefaultStackOptions{}, &ids),
+                        testing::kinematic_settings());
+  testing::KinematicLoop loop(controller);
+  auto& target = static_cast<tasks::TargetTask&>(controller.stack().task(ids.target));
+  target.set_target(testing::home_orientation_at({0.6, 0.15, 0.3}));
+  for (int k = 0; k < 300; ++k) loop.step();
+  Stack& stack = controller.stack();
+  const tasks::TickContext& context = controller.data().context;
+  const solver::HlspCapacity capacity = controller.problem().capacity();
+  solver::HlspProblem in_use(capacity), written(capacity), copied(capacity);
+  const int hard = stack.find_level("hard");
+  const int clik = stack.find_level("clik");
+  const int target_level = stack.find_level("target");
+  const int posture_level = stack.find_level("posture");
+  struct Edit {
+    const char* what;
+    std::function<void()> apply;
+    int first_changed;
+  };
+  const std::vector<Edit> edits = {
+      {"swap target for yield", [&] { stack.swap(ids.target, ids.yield); }, target_level},
+      {"swap back", [&] { stack.swap(ids.yield, ids.target); }, target_level},
+      {"remove posture", [&] { stack.remove(ids.posture); }, posture_level},
+      {"insert posture", [&] { stack.insert(ids.posture, posture_level); }, posture_level},
+      {"move posture up to clik", [&] { stack.move(ids.posture, clik); }, clik},
+      {"move it back down", [&] { stack.move(ids.posture, posture_level); }, clik},
+      {"deactivate the joint limits", [&] { stack.deactivate(ids.joint_limits); }, hard},
+      {"activate them", [&] { stack.activate(ids.joint_limits); }, hard},
+  };
+  for (const Edit& edit : edits) {
+    edit.apply();
+    stack.advance(context);
+    ASSERT_TRUE(stack.in_transition()) << edit.what;
+    EXPECT_EQ(stack.first_changed_level(), edit.first_changed) << edit.what;
+    ASSERT_EQ(stack.assemble(context, false, in_use), solver::HlspError::kNone);
+    if (stack.placement(ids.joint_limits).writes()) {
+      EXPECT_GT(in_use.level(hard).num_bounds(), 0);
+    }
+    EXPECT_GT(in_use.level(stack.find_level("torque")).num_inequalities(), 0);
+    ASSERT_EQ(stack.assemble(context, true, written), solver::HlspError::kNone);
+    ASSERT_EQ(stack.assemble(context, true, copied, &in_use), solver::HlspError::kNone);
+    EXPECT_TRUE(same_rows(copied, written)) << edit.what;
+    EXPECT_FALSE(same_rows(in_use, written)) << edit.what;  // the edit changes something
+    stack.finish_transition();
+  }
 }
 
 TEST(Stack, TransitionBlendsWithASmoothstepOverTheFadeTime) {

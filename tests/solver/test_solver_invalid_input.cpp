@@ -129,12 +129,19 @@ TEST(HlspSolverInvalidInput, ProblemsLargerThanTheSolverAreRefused) {
 }
 
 TEST(HlspSolverInvalidInput, CopyingRowsChecksTheCapacityAndCopiesEveryField) {
-  const HlspProblem source = valid_problem();
+  HlspProblem source = valid_problem();
+  HlspLevel& a = source.level(0);
+  // Values unlike a fresh level's defaults (coefficient 1, bounds ±inf, damping 0).
+  a.bound_coefficient() << 2.0;
+  a.bound_lower() << -0.25;
+  a.damping = 0.3;
   HlspProblem copy(small_capacity());
-  copy.level(0).resize(0, 0, 0);
-  EXPECT_EQ(copy.level(0).copy_rows(source.level(0)), HlspError::kNone);
-  const HlspLevel& a = source.level(0);
-  const HlspLevel& c = copy.level(0);
+  HlspLevel& c = copy.level(0);
+  c.resize(0, 0, 0);
+  EXPECT_EQ(c.copy_rows(a), HlspError::kNone);
+  EXPECT_EQ(c.num_equalities(), 1);
+  EXPECT_EQ(c.num_inequalities(), 1);
+  EXPECT_EQ(c.num_bounds(), 1);
   EXPECT_EQ(c.A(), a.A());
   EXPECT_EQ(c.b(), a.b());
   EXPECT_EQ(c.C(), a.C());
@@ -144,11 +151,28 @@ TEST(HlspSolverInvalidInput, CopyingRowsChecksTheCapacityAndCopiesEveryField) {
   EXPECT_EQ(c.bound_coefficient(), a.bound_coefficient());
   EXPECT_EQ(c.bound_lower(), a.bound_lower());
   EXPECT_EQ(c.bound_upper(), a.bound_upper());
+  EXPECT_EQ(c.damping, 0.3);
   // Level 1's capacity (2, 1, 0) has no room for level 0's bound row: nothing changes.
-  EXPECT_EQ(copy.level(1).copy_rows(source.level(0)), HlspError::kCapacityExceeded);
-  EXPECT_EQ(copy.level(1).num_equalities(), 2);
+  HlspLevel& full = copy.level(1);
+  full.A() << 1, 2, 3, 4, 5, 6;
+  full.b() << 7, 8;
+  full.C() << 9, 10, 11;
+  full.lower() << -1;
+  full.upper() << 1;
+  full.damping = 0.5;
+  const HlspLevel before = full;
+  EXPECT_EQ(full.copy_rows(a), HlspError::kCapacityExceeded);
+  EXPECT_EQ(full.num_equalities(), 2);
+  EXPECT_EQ(full.num_inequalities(), 1);
+  EXPECT_EQ(full.num_bounds(), 0);
+  EXPECT_EQ(full.A(), before.A());
+  EXPECT_EQ(full.b(), before.b());
+  EXPECT_EQ(full.C(), before.C());
+  EXPECT_EQ(full.lower(), before.lower());
+  EXPECT_EQ(full.upper(), before.upper());
+  EXPECT_EQ(full.damping, 0.5);
   HlspProblem wider({4, {{1, 1, 1}}});
-  EXPECT_EQ(wider.level(0).copy_rows(source.level(0)), HlspError::kSizeMismatch);
+  EXPECT_EQ(wider.level(0).copy_rows(a), HlspError::kSizeMismatch);
 }
 
 TEST(HlspSolverInvalidInput, BadSettingsAreRefused) {
