@@ -45,12 +45,6 @@ std::uint64_t largest_exponent(const Block& block, std::uint64_t largest) {
 /// accumulators over blocks of 8 and one masked block for the tail (masked-out lanes are not
 /// read), so a dot of 13 entries is two loads and one reduction; Eigen's packet reduction, which
 /// finishes the tail one scalar at a time, otherwise.
-#if defined(__AVX512F__) && defined(__GNUC__) && !defined(__clang__)
-// GCC 12's _mm512_reduce_add_pd starts from _mm256_undefined_pd(), which -Wuninitialized reports
-// (a false positive inside the intrinsics header, like the ones CMakeLists.txt silences).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
 inline double dot(const double* a, const double* b, int n) {
 #if defined(__AVX512F__)
   __m512d acc0 = _mm512_setzero_pd();
@@ -69,15 +63,17 @@ inline double dot(const double* a, const double* b, int n) {
     acc1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, a + i), _mm512_maskz_loadu_pd(mask, b + i),
                            acc1);
   }
-  return _mm512_reduce_add_pd(_mm512_add_pd(acc0, acc1));
+  // The reduction of GCC's _mm512_reduce_add_pd, in its order (upper half + lower half of 8, then
+  // of 4, then of 2), written on the vector's lanes: GCC 12's intrinsics for it start from
+  // _mm256_undefined_pd(), which -Wuninitialized reports wherever the dot is inlined.
+  const __m512d s = _mm512_add_pd(acc0, acc1);
+  const double t0 = s[4] + s[0], t1 = s[5] + s[1], t2 = s[6] + s[2], t3 = s[7] + s[3];
+  return (t2 + t0) + (t3 + t1);
 #else
   if (n <= 0) return 0.0;
   return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
 #endif
 }
-#if defined(__AVX512F__) && defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 /// Σ a[i·stride]·b[i]: a row of a column-major matrix against a contiguous vector.
 inline double dot_strided(const double* a, long stride, const double* b, int n) {
