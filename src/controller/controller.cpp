@@ -145,8 +145,25 @@ const solver::HlspResult& Controller::requested_result() const {
   return solvers_[static_cast<std::size_t>(1 - slot_)].result();
 }
 
-robot::PayloadError Controller::set_payload(const robot::Payload& payload) {
-  return robot_data_.set_payload(payload);
+robot::PayloadError Controller::set_payload(const robot::Payload& payload, double ramp_time) {
+  if (!(ramp_time >= 0.0 && std::isfinite(ramp_time))) return robot::PayloadError::bad_ramp_time;
+  const robot::PayloadError error = robot::validate(payload);
+  if (error != robot::PayloadError::none) return error;
+  payload_from_ = robot::interpolate(payload_from_, payload_to_, payload_progress_);
+  payload_to_ = payload;
+  payload_ramp_time_ = ramp_time;
+  payload_progress_ = 0.0;
+  if (ramp_time == 0.0) step_payload_ramp();
+  return robot::PayloadError::none;
+}
+
+void Controller::step_payload_ramp() {
+  if (payload_progress_ >= 1.0) return;
+  payload_progress_ = payload_ramp_time_ > 0.0
+                          ? std::min(1.0, payload_progress_ + settings_.dt / payload_ramp_time_)
+                          : 1.0;
+  // Valid by construction (a convex combination of two validated payloads).
+  robot_data_.set_payload(robot::interpolate(payload_from_, payload_to_, payload_progress_));
 }
 
 ControllerError Controller::set_cartesian_reference(const Eigen::Isometry3d& X_Wd,
@@ -172,6 +189,8 @@ void Controller::load_measured_state(const Eigen::Ref<const Eigen::VectorXd>& q,
 
 void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  payload_ramp_time_ = 0.0;  // a ramp in progress completes at once
+  step_payload_ramp();
   load_measured_state(q, dq);
   tasks::TickContext& c = data_.context;
   c.q_d_prev = q;
@@ -226,6 +245,7 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
   data_.solver_iterations = 0;
   data_.shared_levels = 0;
   data_.status = TickStatus::kOk;
+  step_payload_ramp();  // before the model update: this tick's g, H, m carry the ramp's payload
   if (data_.safe_state) {
     // Keep the model current when the measurement is usable, then hold.
     if (update_model(q, dq)) data_.status = TickStatus::kSafeStateHeld;

@@ -79,6 +79,11 @@ struct PlantRig {
   int tcp = -1;
 };
 
+/// An announced grasp enters the controller's model over this time (Controller::set_payload's
+/// ramp): 1.5 kg at 0.6 m is 8.8 N·m of gravity torque, 0.44 N·m a tick over 20 ticks, inside the
+/// 1 N·m a tick of the torque-rate limit. The plant's load changes at once.
+constexpr double kGraspRampTime = 0.02;
+
 /// A compact load of `mass` kg at the flange: a 10 cm cube, its centre 5 cm out along the flange
 /// axis (I = m (a² + a²) / 12 about each axis).
 robot::Payload compact_payload(double mass) {
@@ -282,7 +287,7 @@ SoakReport run_soak(const SoakSettings& settings) {
       if (k > 0) rig.robot->read_state(state);
       const double t = static_cast<double>(k) * dt;
       if (k == plan.grasp_tick) {
-        controller.set_payload(compact_payload(plan.grasp_mass));
+        controller.set_payload(compact_payload(plan.grasp_mass), kGraspRampTime);
         flange_mass += plan.grasp_mass;
         set_plant_payload(*rig.plant, flange_mass);
       }

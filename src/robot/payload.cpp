@@ -19,6 +19,8 @@ const char* to_string(PayloadError error) {
       return "inertia_not_symmetric";
     case PayloadError::inertia_not_physical:
       return "inertia_not_physical";
+    case PayloadError::bad_ramp_time:
+      return "bad_ramp_time";
   }
   return "unknown";
 }
@@ -40,6 +42,16 @@ PayloadError validate(const Payload& payload) {
   if (moments.minCoeff() < -tolerance) return PayloadError::inertia_not_physical;
   if (moments(0) + moments(1) < moments(2) - tolerance) return PayloadError::inertia_not_physical;
   return PayloadError::none;
+}
+
+Payload interpolate(const Payload& from, const Payload& to, double s) {
+  Payload p;
+  p.mass = (1.0 - s) * from.mass + s * to.mass;
+  p.com = p.mass > 0.0
+              ? Eigen::Vector3d(((1.0 - s) * from.mass * from.com + s * to.mass * to.com) / p.mass)
+              : Eigen::Vector3d((1.0 - s) * from.com + s * to.com);
+  p.inertia = (1.0 - s) * from.inertia + s * to.inertia;
+  return p;
 }
 
 }  // namespace ahqp::robot

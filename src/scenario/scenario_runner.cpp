@@ -114,19 +114,12 @@ robot::Payload payload_of(const sim::MujocoPlant& plant, int object,
   return payload;
 }
 
-// The payload the controller is told about changes at a grasp over this time (s), linearly in
-// mass and in mass-weighted centre of mass: a step of g(q) would step τ by more than the torque-
-// rate limit allows in one tick (0.2 kg at 0.5 m is 1 N·m), and the output rate limiter would
-// engage. The plant's weld changes the real load at once; the controller's error meanwhile is
-// small (docs/scenarios.md).
+// The payload the controller is told about changes at a grasp over this time (s)
+// (Controller::set_payload's ramp, linear in mass and in mass-weighted centre of mass): a step
+// of g(q) would step τ by more than the torque-rate limit allows in one tick (0.2 kg at 0.5 m is
+// 1 N·m), and the output rate limiter would engage. The plant's weld changes the real load at
+// once; the controller's error meanwhile is small (docs/scenarios.md).
 constexpr double kPayloadRampTime = 0.2;
-
-robot::Payload blend(const robot::Payload& a, const robot::Payload& b, double s) {
-  robot::Payload p;
-  p.mass = (1.0 - s) * a.mass + s * b.mass;
-  if (p.mass > 0.0) p.com = ((1.0 - s) * a.mass * a.com + s * b.mass * b.com) / p.mass;
-  return p;
-}
 
 // The plant's true gravity torque at its current configuration (its own masses, perturbed or
 // not), for the arm's joints: the torque that holds the arm up, which τ deviation is measured
@@ -290,8 +283,6 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<bool> snapshot_done(scenario.snapshots.size(), false);
   int held = -1;
   int switches_seen = 0;
-  robot::Payload payload_from, payload_to;  // the controller's payload ramps from one to the other
-  double payload_progress = 1.0;
   robot::RobotState state;
   state.resize(n);
   // Both logged quaternions start on the hemisphere of the initial tool orientation with w ≥ 0.
@@ -338,11 +329,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       if (g.payload) {
         robot::update(model, probe, plant.true_q(), zero);
         const Eigen::Isometry3d X_WF = robot::frame_pose(model, probe, model.flange_frame());
-        payload_from = blend(payload_from, payload_to, payload_progress);
-        payload_to =
-            g.attach ? payload_of(plant, grasp_bodies[next_grasp], X_WF) : robot::Payload{};
-        if (!g.attach) payload_to.com = payload_from.com;
-        payload_progress = 0.0;
+        controller.set_payload(
+            g.attach ? payload_of(plant, grasp_bodies[next_grasp], X_WF) : robot::Payload{},
+            kPayloadRampTime);
       }
       scene_state(std::string(g.attach ? "attach_" : "release_") + g.object, t);
       ++next_grasp;
@@ -357,10 +346,6 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (hand && std::abs(t - hand->settings().grasp_time) < 0.5 * dt) scene_state("grasp", t);
     if (hand && std::abs(t - hand->settings().release_time) < 0.5 * dt) scene_state("release", t);
 
-    if (payload_progress < 1.0) {
-      payload_progress = std::min(1.0, payload_progress + dt / kPayloadRampTime);
-      controller.set_payload(blend(payload_from, payload_to, payload_progress));
-    }
     plant.read_state(state);
     controller.tick(state.q, state.dq);
     const controller::ControllerData& data = controller.data();

@@ -1,5 +1,5 @@
 // The tick never allocates: Eigen's malloc guard plus a global operator-new hook, over ticks that
-// include transitions, a switch of behaviour and the safe state.
+// include transitions, a payload ramp, a switch of behaviour and the safe state.
 #include "panda_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -43,6 +43,13 @@ TEST(Realtime, TickNeverAllocates) {
       if (layout == tasks::Layout::kClassical) {
         X_d.translation().y() += 5e-5;
         controller.set_cartesian_reference(X_d, tasks::Vector6d::Zero());
+      }
+      if (k == 600) {  // an announced grasp, ramped in over 50 ticks
+        robot::Payload payload;
+        payload.mass = 1.2;
+        payload.com = Eigen::Vector3d(0.0, 0.0, 0.05);
+        payload.inertia = Eigen::Matrix3d::Identity() * 2e-3;
+        EXPECT_EQ(controller.set_payload(payload, 0.05), robot::PayloadError::none);
       }
       if (k == 800) controller.stack().remove(ids.posture);
       if (k == 1400)

@@ -118,7 +118,12 @@ class Controller {
                                           const tasks::Vector6d& xdot_d);
 
   /// Sets the payload (enters g, H, m from the next tick: the gravity term of (5) and (19)).
-  robot::PayloadError set_payload(const robot::Payload& payload);
+  /// With ramp_time > 0 (s) the model's payload moves there from the one in use over that time,
+  /// a step per tick (robot::interpolate), so that the gravity torque of a grasped object enters
+  /// τ gradually instead of as a step the output's rate limit would have to spread (a new call
+  /// during a ramp starts from where the ramp is). reset() completes a ramp at once. Returns the
+  /// payload's validation error, or bad_ramp_time, and then changes nothing. Never allocates.
+  robot::PayloadError set_payload(const robot::Payload& payload, double ramp_time = 0.0);
 
   /// The tasks the supervisor fades out in the free behaviour (default: every TargetTask in the
   /// stack) and the one it fades in (default: the stack's YieldTask, if any). Setup only.
@@ -141,6 +146,8 @@ class Controller {
   const solver::HlspResult& requested_result() const;
 
  private:
+  /// One tick of the payload ramp (set_payload), if one is in progress.
+  void step_payload_ramp();
   /// The model at the measured (q, q̇) and the context rows read from it: x_a, J, H, m, g.
   void load_measured_state(const Eigen::Ref<const Eigen::VectorXd>& q,
                            const Eigen::Ref<const Eigen::VectorXd>& dq);
@@ -167,6 +174,10 @@ class Controller {
   std::vector<solver::HlspProblem> problems_;  // two: the placement in use and the requested one
   std::vector<solver::HlspSolver> solvers_;
   int slot_ = 0;  // index of the placement in use in problems_/solvers_
+  // The payload ramp of set_payload: from, to, progress in [0, 1] (1: none), duration (s).
+  robot::Payload payload_from_, payload_to_;
+  double payload_progress_ = 1.0;
+  double payload_ramp_time_ = 0.0;
   long placement_changes_seen_ = 0;
   int frame_;
   std::vector<int> target_tasks_;

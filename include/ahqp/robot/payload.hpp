@@ -18,11 +18,17 @@ enum class PayloadError {
   negative_mass,          ///< mass < 0
   inertia_not_symmetric,  ///< |I − Iᵀ| > 1e-12 (relative)
   inertia_not_physical,   ///< I not positive semidefinite or violating the triangle inequality
+  bad_ramp_time,          ///< a ramp time that is negative or not finite (Controller::set_payload)
 };
 
 const char* to_string(PayloadError error);
 
 /// Checks a payload; no allocation.
 PayloadError validate(const Payload& payload);
+
+/// The payload a fraction s ∈ [0, 1] of the way from `from` to `to`: mass and first moment
+/// (mass · COM) linear in s, so its gravity torque is too; the inertia about the COM is blended
+/// linearly (a convex combination of physical inertias is physical). No allocation.
+Payload interpolate(const Payload& from, const Payload& to, double s);
 
 }  // namespace ahqp::robot
