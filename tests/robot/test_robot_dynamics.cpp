@@ -180,6 +180,35 @@ TEST_F(PandaDynamics, PayloadCanBeChangedAndRemovedWhileRunning) {
   EXPECT_LE((mass_matrix(data) - H0).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// interpolate(): the ends are the payloads themselves, every point between is a valid payload,
+// and the first moment m·c (what gravity sees) is linear in s.
+TEST(PayloadInterpolate, EndsAreThePayloadsAndTheFirstMomentIsLinear) {
+  const Payload a = test_payload();
+  Payload b;
+  b.mass = 0.4;
+  b.com = Eigen::Vector3d(-0.03, 0.02, 0.03);
+  b.inertia = Eigen::Vector3d(1e-3, 2e-3, 2.5e-3).asDiagonal();
+  for (const double s : {0.0, 1.0}) {
+    const Payload p = interpolate(a, b, s);
+    const Payload& end = s == 0.0 ? a : b;
+    EXPECT_NEAR(p.mass, end.mass, 1e-15);
+    EXPECT_LT((p.com - end.com).norm(), 1e-15);
+    EXPECT_LT((p.inertia - end.inertia).norm(), 1e-15);
+  }
+  for (int k = 0; k <= 10; ++k) {
+    const double s = 0.1 * k;
+    const Payload p = interpolate(a, b, s);
+    EXPECT_EQ(validate(p), PayloadError::none) << s;
+    const Eigen::Vector3d moment = (1.0 - s) * a.mass * a.com + s * b.mass * b.com;
+    EXPECT_LT((p.mass * p.com - moment).norm(), 1e-15) << s;
+  }
+  // Towards no payload the COM stays where the mass is; with no mass at either end it is blended.
+  EXPECT_LT((interpolate(a, Payload{}, 0.7).com - a.com).norm(), 1e-15);
+  Payload c = Payload{}, d = Payload{};
+  d.com = Eigen::Vector3d(0.0, 0.0, 0.1);
+  EXPECT_LT((interpolate(c, d, 0.5).com - Eigen::Vector3d(0.0, 0.0, 0.05)).norm(), 1e-15);
+}
+
 TEST_F(PandaDynamics, InvalidPayloadsAreRefusedAndThePreviousOneKept) {
   ASSERT_EQ(data.set_payload(test_payload()), PayloadError::none);
   Payload bad = test_payload();
