@@ -162,7 +162,10 @@ void Controller::step_payload_ramp() {
   payload_progress_ = payload_ramp_time_ > 0.0
                           ? std::min(1.0, payload_progress_ + settings_.dt / payload_ramp_time_)
                           : 1.0;
-  // Valid by construction (a convex combination of two validated payloads).
+  // The sum of the steps may fall a rounding short of 1: that is the last step, not one more.
+  if (payload_progress_ > 1.0 - 1e-9) payload_progress_ = 1.0;
+  // Cannot fail: a mixture of two validated payloads is valid (robot::interpolate), and at the
+  // end it is the requested payload itself.
   robot_data_.set_payload(robot::interpolate(payload_from_, payload_to_, payload_progress_));
 }
 

@@ -44,13 +44,30 @@ PayloadError validate(const Payload& payload) {
   return PayloadError::none;
 }
 
+namespace {
+
+// The inertia about the flange origin: I_com + m (|c|² 1 − c cᵀ) (parallel axes).
+Eigen::Matrix3d about_origin(double mass, const Eigen::Vector3d& com,
+                             const Eigen::Matrix3d& inertia) {
+  return inertia + mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() - com * com.transpose());
+}
+
+}  // namespace
+
 Payload interpolate(const Payload& from, const Payload& to, double s) {
+  if (s <= 0.0) return from;
+  if (s >= 1.0) return to;
+  // Linear in all ten inertial parameters (mass, first moment, inertia about the flange origin),
+  // the mixture of the two loads: a convex combination of physical loads is physical.
   Payload p;
   p.mass = (1.0 - s) * from.mass + s * to.mass;
-  p.com = p.mass > 0.0
-              ? Eigen::Vector3d(((1.0 - s) * from.mass * from.com + s * to.mass * to.com) / p.mass)
-              : Eigen::Vector3d((1.0 - s) * from.com + s * to.com);
-  p.inertia = (1.0 - s) * from.inertia + s * to.inertia;
+  const Eigen::Vector3d moment = (1.0 - s) * from.mass * from.com + s * to.mass * to.com;
+  p.com = p.mass > 0.0 ? Eigen::Vector3d(moment / p.mass)
+                       : Eigen::Vector3d((1.0 - s) * from.com + s * to.com);
+  const Eigen::Matrix3d origin = (1.0 - s) * about_origin(from.mass, from.com, from.inertia) +
+                                 s * about_origin(to.mass, to.com, to.inertia);
+  const Eigen::Matrix3d inertia = origin - (about_origin(p.mass, p.com, Eigen::Matrix3d::Zero()));
+  p.inertia = 0.5 * (inertia + inertia.transpose());
   return p;
 }
 

@@ -78,6 +78,49 @@ TEST(PayloadRamp, ANewCallContinuesFromWhereTheRampIsAndResetCompletesIt) {
   EXPECT_LT((still.controller.data().context.g - g1).norm(), 1e-9 * g1.norm());
 }
 
+// The mass matrix mid-ramp is that of the mixture (robot::interpolate) given at once, the ramp
+// takes exactly ramp / Δt ticks, and then the model holds the requested payload itself.
+TEST(PayloadRamp, MassMatrixFollowsTheMixtureAndTheRampEndsOnTheRequestedPayload) {
+  Still ramped;
+  robot::Payload from = object(0.8);
+  from.com = Eigen::Vector3d(-0.03, 0.04, 0.02);
+  ramped.controller.set_payload(from);
+  ramped.tick();
+  const robot::Payload to = object(1.5);
+  ASSERT_EQ(ramped.controller.set_payload(to, 0.01), robot::PayloadError::none);
+  for (int k = 1; k <= 10; ++k) {
+    ramped.tick();
+    const Eigen::MatrixXd H = ramped.controller.data().context.H;
+    Still mixed;
+    mixed.controller.set_payload(robot::interpolate(from, to, k / 10.0));
+    mixed.tick();
+    EXPECT_LT((H - mixed.controller.data().context.H).norm(), 1e-12) << "tick " << k;
+    const bool done = k == 10;
+    EXPECT_EQ(ramped.controller.robot_data().payload().com == to.com, done) << "tick " << k;
+  }
+  EXPECT_EQ(ramped.controller.robot_data().payload().mass, to.mass);
+  EXPECT_EQ(ramped.controller.robot_data().payload().inertia, to.inertia);
+  // A ramp shorter than a tick is over after one.
+  ASSERT_EQ(ramped.controller.set_payload(from, 1e-4), robot::PayloadError::none);
+  ramped.tick();
+  EXPECT_EQ(ramped.controller.robot_data().payload().com, from.com);
+}
+
+TEST(PayloadRamp, ABadCallDuringARampLeavesItGoing) {
+  Still ramped, undisturbed;
+  ramped.tick();
+  undisturbed.tick();
+  ramped.controller.set_payload(object(1.5), 0.05);
+  undisturbed.controller.set_payload(object(1.5), 0.05);
+  for (int k = 0; k < 20; ++k) {
+    ramped.tick();
+    undisturbed.tick();
+  }
+  EXPECT_EQ(ramped.controller.set_payload(object(1.0), -1.0), robot::PayloadError::bad_ramp_time);
+  EXPECT_EQ(ramped.controller.set_payload(object(-1.0), 0.1), robot::PayloadError::negative_mass);
+  for (int k = 0; k < 40; ++k) EXPECT_EQ(ramped.tick(), undisturbed.tick()) << "tick " << k;
+}
+
 TEST(PayloadRamp, BadInputChangesNothing) {
   Still still;
   const Eigen::VectorXd g0 = still.tick();

@@ -202,6 +202,19 @@ TEST(PayloadInterpolate, EndsAreThePayloadsAndTheFirstMomentIsLinear) {
     const Eigen::Vector3d moment = (1.0 - s) * a.mass * a.com + s * b.mass * b.com;
     EXPECT_LT((p.mass * p.com - moment).norm(), 1e-15) << s;
   }
+  // The inertia about the flange origin (what H sees with the first moment) is linear in s too.
+  auto about_origin = [](const Payload& p) {
+    return Eigen::Matrix3d(p.inertia + p.mass * (p.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                 p.com * p.com.transpose()));
+  };
+  for (int k = 1; k < 10; ++k) {
+    const double s = 0.1 * k;
+    const Eigen::Matrix3d expected = (1.0 - s) * about_origin(a) + s * about_origin(b);
+    EXPECT_LT((about_origin(interpolate(a, b, s)) - expected).norm(), 1e-15) << s;
+  }
+  // Exactly the ends, bit for bit (a finished ramp is the requested payload itself).
+  EXPECT_EQ(interpolate(a, b, 1.0).com, b.com);
+  EXPECT_EQ(interpolate(a, b, 0.0).inertia, a.inertia);
   // Towards no payload the COM stays where the mass is; with no mass at either end it is blended.
   EXPECT_LT((interpolate(a, Payload{}, 0.7).com - a.com).norm(), 1e-15);
   Payload c = Payload{}, d = Payload{};

@@ -26,9 +26,10 @@ const char* to_string(PayloadError error);
 /// Checks a payload; no allocation.
 PayloadError validate(const Payload& payload);
 
-/// The payload a fraction s ∈ [0, 1] of the way from `from` to `to`: mass and first moment
-/// (mass · COM) linear in s, so its gravity torque is too; the inertia about the COM is blended
-/// linearly (a convex combination of physical inertias is physical). No allocation.
+/// The payload a fraction s ∈ [0, 1] of the way from `from` to `to`: the mixture (1 − s)·from +
+/// s·to, linear in all ten inertial parameters (mass, first moment mass · COM, and the inertia
+/// about the flange origin), so its gravity torque and its mass-matrix term are linear in s too,
+/// and physical. Exactly `from` for s ≤ 0 and `to` for s ≥ 1. No allocation.
 Payload interpolate(const Payload& from, const Payload& to, double s);
 
 }  // namespace ahqp::robot
