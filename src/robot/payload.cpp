@@ -1,6 +1,8 @@
 // Checks of a flange payload.
 #include <ahqp/robot/payload.hpp>
 
+#include "parallel_axis.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -44,16 +46,6 @@ PayloadError validate(const Payload& payload) {
   return PayloadError::none;
 }
 
-namespace {
-
-// The inertia about the flange origin: I_com + m (|c|² 1 − c cᵀ) (parallel axes).
-Eigen::Matrix3d about_origin(double mass, const Eigen::Vector3d& com,
-                             const Eigen::Matrix3d& inertia) {
-  return inertia + mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() - com * com.transpose());
-}
-
-}  // namespace
-
 Payload interpolate(const Payload& from, const Payload& to, double s) {
   if (s <= 0.0) return from;
   if (s >= 1.0) return to;
@@ -64,9 +56,12 @@ Payload interpolate(const Payload& from, const Payload& to, double s) {
   const Eigen::Vector3d moment = (1.0 - s) * from.mass * from.com + s * to.mass * to.com;
   p.com = p.mass > 0.0 ? Eigen::Vector3d(moment / p.mass)
                        : Eigen::Vector3d((1.0 - s) * from.com + s * to.com);
-  const Eigen::Matrix3d origin = (1.0 - s) * about_origin(from.mass, from.com, from.inertia) +
-                                 s * about_origin(to.mass, to.com, to.inertia);
-  const Eigen::Matrix3d inertia = origin - (about_origin(p.mass, p.com, Eigen::Matrix3d::Zero()));
+  // About the flange origin, i.e. at offset com from each COM.
+  const Eigen::Matrix3d origin =
+      (1.0 - s) * detail::shifted_inertia(from.mass, from.inertia, from.com) +
+      s * detail::shifted_inertia(to.mass, to.inertia, to.com);
+  const Eigen::Matrix3d inertia =
+      origin - detail::shifted_inertia(p.mass, Eigen::Matrix3d::Zero(), p.com);
   p.inertia = 0.5 * (inertia + inertia.transpose());
   return p;
 }

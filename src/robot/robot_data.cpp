@@ -1,4 +1,5 @@
 // RobotData and the per-tick functions: update, poses, Jacobians, dynamics, payload.
+#include "parallel_axis.hpp"
 #include "robot_model_impl.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -15,12 +16,6 @@ Eigen::Matrix3d body_inertia_matrix(const mjModel* m, int body) {
   const Eigen::Vector3d diagonal(m->body_inertia[3 * body], m->body_inertia[3 * body + 1],
                                  m->body_inertia[3 * body + 2]);
   return R * diagonal.asDiagonal() * R.transpose();
-}
-
-// Inertia about a point at offset d from the COM (parallel-axis theorem).
-Eigen::Matrix3d shifted_inertia(double mass, const Eigen::Matrix3d& inertia_com,
-                                const Eigen::Vector3d& d) {
-  return inertia_com + mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
 }
 
 }  // namespace
@@ -75,8 +70,8 @@ PayloadError RobotData::set_payload(const Payload& payload) {
   Eigen::Matrix3d inertia = d.body_inertia0;
   if (mass > 0.0) {
     com = (d.body_mass0 * d.body_com0 + payload.mass * com_p) / mass;
-    inertia = shifted_inertia(d.body_mass0, d.body_inertia0, d.body_com0 - com) +
-              shifted_inertia(payload.mass, inertia_p, com_p - com);
+    inertia = detail::shifted_inertia(d.body_mass0, d.body_inertia0, d.body_com0 - com) +
+              detail::shifted_inertia(payload.mass, inertia_p, com_p - com);
   }
   // MuJoCo stores principal moments and the principal axes' orientation (body_iquat).
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertia);

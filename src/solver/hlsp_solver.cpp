@@ -365,9 +365,8 @@ bool HlspWorkspace::can_resume_from(const HlspWorkspace& source, const HlspProbl
   for (int k = 0; k < levels; ++k) {
     const HlspLevel& a = problem.level(k);
     const HlspLevel& b = source.snapshot_problem_->level(k);
-    if (a.damping != b.damping || a.A().rows() != b.A().rows() || a.C().rows() != b.C().rows() ||
-        !same(a.A(), b.A()) || !same(a.b(), b.b()) || !same(a.C(), b.C()) ||
-        !same(a.lower(), b.lower()) || !same(a.upper(), b.upper()) ||
+    if (a.damping != b.damping || !same(a.A(), b.A()) || !same(a.b(), b.b()) ||
+        !same(a.C(), b.C()) || !same(a.lower(), b.lower()) || !same(a.upper(), b.upper()) ||
         !same(a.bound_index(), b.bound_index()) ||
         !same(a.bound_coefficient(), b.bound_coefficient()) ||
         !same(a.bound_lower(), b.bound_lower()) || !same(a.bound_upper(), b.bound_upper())) {
