@@ -21,16 +21,7 @@ namespace {
 using ahqp::io::HlspFileError;
 using nlohmann::json;
 
-std::string invalid_input_message(const ahqp::solver::HlspResult& result,
-                                  const ahqp::solver::HlspProblem& problem) {
-  std::string what(ahqp::solver::to_string(result.error));
-  if (result.invalid_level >= 0) {
-    const std::string& name = problem.level(result.invalid_level).name();
-    what += " in levels[" + std::to_string(result.invalid_level) + "]";
-    if (!name.empty()) what += " (" + name + ")";
-  }
-  return what;
-}
+using ahqp::io::invalid_input_message;
 
 int run_solve(const std::string& path) {
   try {

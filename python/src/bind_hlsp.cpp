@@ -33,16 +33,7 @@ PyObject* g_hlsp_error = nullptr;  // ahqp.hlsp.HlspError, set at module initial
   throw py::error_already_set();
 }
 
-// The CLI's message for a problem the solver refused (apps/ahqp/cmd_hlsp.cpp).
-std::string invalid_input_message(const HlspResult& result, const HlspProblem& problem) {
-  std::string what(solver::to_string(result.error));
-  if (result.invalid_level >= 0) {
-    const std::string& name = problem.level(result.invalid_level).name();
-    what += " in levels[" + std::to_string(result.invalid_level) + "]";
-    if (!name.empty()) what += " (" + name + ")";
-  }
-  return what;
-}
+using io::invalid_input_message;
 
 // The fields `ahqp hlsp solve` prints; x and violation as numpy arrays.
 py::dict result_dict(const HlspResult& result, const HlspProblem& problem) {

@@ -507,4 +507,14 @@ HlspSequence read_hlsp_sequence(const std::string& path) {
   return sequence;
 }
 
+std::string invalid_input_message(const solver::HlspResult& result, const HlspProblem& problem) {
+  std::string what(solver::to_string(result.error));
+  if (result.invalid_level >= 0) {
+    const std::string& name = problem.level(result.invalid_level).name();
+    what += " in levels[" + std::to_string(result.invalid_level) + "]";
+    if (!name.empty()) what += " (" + name + ")";
+  }
+  return what;
+}
+
 }  // namespace ahqp::io

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ahqp/solver/hlsp_problem.hpp>
+#include <ahqp/solver/hlsp_result.hpp>
 
 #include <Eigen/Core>
 
@@ -87,5 +88,10 @@ HlspInstance parse_hlsp_problem(const std::string& text, const std::string& sour
 
 /// Reads an hlsp-seq-v1 file, or an hlsp-v1 file as a one-tick sequence. Throws HlspFileError.
 HlspSequence read_hlsp_sequence(const std::string& path);
+
+/// The message for a problem the solver refused (status kInvalidInput): the error's name and,
+/// when one level is to blame, "in levels[k] (name)". Shared by `ahqp hlsp` and the Python module.
+std::string invalid_input_message(const solver::HlspResult& result,
+                                  const solver::HlspProblem& problem);
 
 }  // namespace ahqp::io
