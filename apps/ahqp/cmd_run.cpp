@@ -38,10 +38,19 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
       "With --robot: require a real-time kernel (libfranka's RealtimeConfig::kEnforce)");
   command->add_flag("--error-recovery", options->robot.error_recovery,
                     "With --robot: automatic error recovery before the run and after a reflex");
+  command->add_option("--cutoff-frequency", options->robot.cutoff_frequency,
+                      "With --robot: low-pass cutoff (Hz, in (0, 1000]; 1000 = off) of the "
+                      "torque command, libfranka's control() filter; default 100 "
+                      "(franka::kDefaultCutoffFrequency)");
   command->add_flag("--video", options->video,
                     "Also write DIR/run.mp4 (H.264, 30 fps, the snapshots' camera and overlays; "
                     "needs ffmpeg)");
   command->callback([options, &exit_code] {
+    if (options->robot.robot.empty() && !options->robot.cutoff_frequency.empty()) {
+      std::fprintf(stderr, "ahqp run: --cutoff-frequency needs --robot franka:HOST\n");
+      exit_code = 1;
+      return;
+    }
     if (!options->robot.robot.empty()) {
       exit_code = ahqp::cli::run_on_robot_command("ahqp run", options->scenario, options->out,
                                                   options->robot);

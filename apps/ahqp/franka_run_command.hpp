@@ -9,8 +9,10 @@
 #include <ahqp/scenario/scenario_file.hpp>
 #include <ahqp/scenario/scenario_outputs.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace ahqp::cli {
@@ -19,7 +21,26 @@ struct RobotRunOptions {
   std::string robot;  ///< "franka:HOST"
   bool enforce_realtime = false;
   bool error_recovery = false;
+  std::string cutoff_frequency;  ///< "--cutoff-frequency HZ" as given; empty: libfranka's default
 };
+
+/// The value of --cutoff-frequency: a number in (0, 1000] Hz, else a message naming the option.
+inline std::optional<double> parse_cutoff_frequency(const std::string& text, std::string& error) {
+  double value = 0.0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value) || !(value > 0.0) ||
+      value > 1000.0) {
+    error = "--cutoff-frequency '" + text +
+            "': expected a frequency in (0, 1000] Hz (1000 switches the filter off; default 100)";
+    return std::nullopt;
+  }
+  return value;
+}
 
 inline int run_on_robot_command(const std::string& command, const std::filesystem::path& file,
                                 const std::filesystem::path& out_dir, const RobotRunOptions& o) {
@@ -44,6 +65,15 @@ inline int run_on_robot_command(const std::string& command, const std::filesyste
     options.host = o.robot.substr(prefix.size());
     options.enforce_realtime = o.enforce_realtime;
     options.automatic_error_recovery = o.error_recovery;
+    if (!o.cutoff_frequency.empty()) {
+      std::string error;
+      const std::optional<double> cutoff = parse_cutoff_frequency(o.cutoff_frequency, error);
+      if (!cutoff) {
+        std::fprintf(stderr, "%s: %s\n", command.c_str(), error.c_str());
+        return 1;
+      }
+      options.cutoff_frequency = *cutoff;
+    }
     const scenario::RunResult run = franka::run_scenario_on_franka(s, options);
     scenario::OutputSettings settings;
     settings.snapshots = false;  // no plant state over libfranka
@@ -53,10 +83,15 @@ inline int run_on_robot_command(const std::string& command, const std::filesyste
       std::fprintf(stderr, "%s: warning: %s\n", command.c_str(), warning.c_str());
     }
     const auto& m = out.metrics;
-    std::printf("%s: %s on %s, %.2f s in %.2f s, %zu switch(es); max solve %.0f us\n",
-                command.c_str(), s.name.c_str(), o.robot.c_str(), m["duration_s"].get<double>(),
-                m["wall_time_s"].get<double>(), m["switches"].size(),
-                m["max_solve_us"].get<double>());
+    char filter[32] = "off";
+    if (options.cutoff_frequency < 1000.0) {
+      std::snprintf(filter, sizeof(filter), "%g Hz", options.cutoff_frequency);
+    }
+    std::printf(
+        "%s: %s on %s, %.2f s in %.2f s, %zu switch(es); max solve %.0f us; torque filter %s\n",
+        command.c_str(), s.name.c_str(), o.robot.c_str(), m["duration_s"].get<double>(),
+        m["wall_time_s"].get<double>(), m["switches"].size(), m["max_solve_us"].get<double>(),
+        filter);
     std::printf("wrote %zu file(s) to %s\n", out.files.size(), out_dir.string().c_str());
     if (!run.failure.empty()) {
       std::fprintf(stderr, "%s: %s\n", command.c_str(), run.failure.c_str());

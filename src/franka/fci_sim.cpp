@@ -5,6 +5,7 @@
 // The message layouts are libfranka's research_interface headers (common/), the protocol itself.
 #include <ahqp/franka/fci_sim.hpp>
 #include <ahqp/robot/robot_model.hpp>
+#include <ahqp/scenario/scene_setup.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
@@ -191,6 +192,13 @@ class Simulator {
     Eigen::VectorXd q0 = model_.home();
     if (scenario.initial_q) q0 = *scenario.initial_q;
     plant_.reset(q0, Eigen::VectorXd::Zero(7));
+    scenario::place_seeded_items(plant_, scenario, scenario.seed);  // as the in-process runner
+    // An object grasped at t = 0 is in the hand from the start (it would fall while the robot
+    // waits for the client's first torque command).
+    while (next_grasp_ < scenario.grasps.size() && scenario.grasps[next_grasp_].t <= 0.5 * kDt) {
+      if (scenario.grasps[next_grasp_].attach) plant_.attach(grasp_ids_[next_grasp_]);
+      ++next_grasp_;
+    }
     measured_.resize(7);
     plant_.read_state(measured_);
     q_hold_ = measured_.q;
@@ -507,6 +515,12 @@ void Simulator::handle_message(const std::vector<std::uint8_t>& message) {
         return respond<ri::SetLoad>(id, S::kInvalidArgumentRejected);
       }
       load_ = load;
+      {
+        // On the scenario clock once it runs (a grasp's setLoad), else since connecting.
+        const double t =
+            static_cast<double>(scenario_started_ ? scenario_tick_ : message_id_) * kDt;
+        report_.loads.push_back({t, load.mass, {load.com.x(), load.com.y(), load.com.z()}});
+      }
       return respond<ri::SetLoad>(id, S::kSuccess);
     }
     case ri::Command::kSetFilters: {
@@ -908,6 +922,11 @@ void Simulator::write_outputs(const FciSimReport& report) const {
   m["motions"] = report.motions;
   m["reflexes"] = report.reflexes;
   m["automatic_error_recoveries"] = report.recoveries;
+  nlohmann::ordered_json loads = nlohmann::ordered_json::array();
+  for (const FciSimReport::Load& l : report.loads) {
+    loads.push_back({{"t", l.t}, {"mass", l.mass}, {"com", l.com}});
+  }
+  m["loads"] = loads;
   m["scenario_time_s"] = static_cast<double>(scenario_tick_) * kDt;
   if (!log_.empty()) {
     m["tool_start"] = {log_.front().p_tool.x(), log_.front().p_tool.y(), log_.front().p_tool.z()};

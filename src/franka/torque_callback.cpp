@@ -9,12 +9,16 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace ahqp::franka {
 namespace {
 
 using Array7 = std::array<double, 7>;
 constexpr double kDt = 1e-3;
+// The controller's model moves to a grasp's payload over this time (s): the in-process runner's
+// ramp (scenario_runner.cpp), so that both runs see the same controller.
+constexpr double kPayloadRampTime = 0.2;
 
 // The robot seen by ControlLoop: read_state() hands over the state libfranka gave the callback,
 // write_torque() keeps the controller's torque for the callback to send.
@@ -68,12 +72,30 @@ class LogObserver final : public controller::StepObserver {
   LogObserver(scenario::RunResult& result, const robot::RobotModel& model,
               const CallbackRobot& robot)
       : result_(result), model_(model), robot_(robot), probe_(model) {}
+  // The row of the next step: the callback's tick (the robot's clock), not the step count, so
+  // that ticks without a step (lost packets, the robot holding between two motions) keep the
+  // log on one time base; fill() repeats the last row over them.
+  void set_row(long row) { row_ = row; }
+  // Rows logged_ .. row_-1 had no step: the last row again, at their time, status no_step.
+  void fill() {
+    if (logged_ == 0) return;
+    while (logged_ < row_ && static_cast<std::size_t>(logged_) < result_.log.samples.size()) {
+      const auto k = static_cast<std::size_t>(logged_);
+      analysis::RunLogSample& sample = result_.log.samples[k];
+      sample = result_.log.samples[k - 1];
+      sample.t = static_cast<double>(logged_) * kDt;
+      sample.status.assign("no_step");
+      result_.tool_position.push_back(result_.tool_position.back());
+      result_.tau_dev.push_back(result_.tau_dev.back());
+      ++logged_;
+    }
+  }
   void on_step(const controller::StepRecord& r) override {
-    const auto k = static_cast<std::size_t>(r.index);
+    const auto k = static_cast<std::size_t>(row_);
     if (k >= result_.log.samples.size() || r.data == nullptr) return;
     const controller::ControllerData& data = *r.data;
     analysis::RunLogSample& sample = result_.log.samples[k];
-    sample.t = static_cast<double>(r.index) * kDt;
+    sample.t = static_cast<double>(row_) * kDt;
     sample.behaviour.assign(to_string(data.behaviour));
     sample.q = r.state->q;
     sample.dq = r.state->dq;
@@ -92,7 +114,7 @@ class LogObserver final : public controller::StepObserver {
         robot::frame_pose(model_, probe_, model_.tool_frame()).translation());
     result_.tau_dev.push_back((data.tau - robot::gravity(probe_)).cwiseAbs().maxCoeff());
     result_.max_solve_us = std::max(result_.max_solve_us, data.solve_us);
-    logged_ = r.index + 1;
+    logged_ = row_ + 1;
   }
   void start(const Eigen::Isometry3d& X_Wa0) {
     Eigen::Quaterniond q(X_Wa0.linear());
@@ -111,6 +133,7 @@ class LogObserver final : public controller::StepObserver {
   Eigen::Vector4d hemisphere_a_ = Eigen::Vector4d(1, 0, 0, 0);
   Eigen::Vector4d hemisphere_d_ = Eigen::Vector4d(1, 0, 0, 0);
   long logged_ = 0;
+  long row_ = 0;
 };
 
 bool finite(const Array7& a) {
@@ -186,8 +209,12 @@ struct TorqueCallback::Impl {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7), zero = Eigen::VectorXd::Zero(7);
   Array7 damping{};
   long ticks;
-  long k = -1;  // this callback's tick since the start (lost packets advance it too)
+  long k = -1;       // this callback's tick since the start (lost packets advance it too)
+  long last_ms = 0;  // the robot's time stamp of the last call (ms)
   std::size_t next_target = 0;
+  std::size_t next_grasp = 0;
+  int pending = -1;                            // the payload grasp that ended the motion
+  std::optional<robot::Payload> initial_load;  // told before the first call
   int switches_seen = 0;
   bool stopping = false;
   long stop_ticks = 0;
@@ -196,7 +223,17 @@ struct TorqueCallback::Impl {
 
 ::franka::Torques TorqueCallback::Impl::call(const ::franka::RobotState& s,
                                              ::franka::Duration period) {
-  k = k < 0 ? 0 : k + static_cast<long>(period.toMSec());
+  // The tick on the robot's clock: + the period within a motion; across the gap between two
+  // motions (a payload grasp), the difference of the robot's time stamps.
+  const long now_ms = static_cast<long>(s.time.toMSec());
+  if (k < 0) {
+    k = 0;
+  } else if (period.toMSec() == 0 && now_ms > last_ms) {
+    k += now_ms - last_ms;
+  } else {
+    k += static_cast<long>(period.toMSec());
+  }
+  last_ms = now_ms;
   const Array7 zero_torque{};
   // The first command starts from the robot's tau_J_d (zero at a motion's start).
   const Array7 tau_last = finite(s.tau_J_d) ? s.tau_J_d : zero_torque;
@@ -214,13 +251,27 @@ struct TorqueCallback::Impl {
           scenario::target_pose(scenario.target_events[next_target], target->target()));
       ++next_target;
     }
+    // Grasps: those without a payload change are the plant's alone (franka-sim welds the
+    // object); one with a payload change ends this motion so that the robot can be told.
+    while (next_grasp < scenario.grasps.size() && !scenario.grasps[next_grasp].payload &&
+           scenario.grasps[next_grasp].t <= t + 0.5 * kDt) {
+      ++next_grasp;
+    }
+    if (k > 0 && next_grasp < scenario.grasps.size() &&
+        scenario.grasps[next_grasp].t <= t + 0.5 * kDt) {
+      pending = static_cast<int>(next_grasp);
+      return command(tau_last, tau_last, true);
+    }
     adapter.set(t, s);
     if (k == 0) {
       const controller::StepStatus reset = loop.reset();
       if (reset != controller::StepStatus::kOk) fail(to_string(reset).data());
       robot::update(model, robot_gravity, q, zero);
       observer.start(robot::frame_pose(model, robot_gravity, model.tool_frame()));
+      if (initial_load) controller.set_payload(*initial_load, kPayloadRampTime);
     }
+    observer.set_row(k);
+    observer.fill();
     const controller::StepStatus status = stopping ? controller::StepStatus::kOk : loop.step();
     if (status != controller::StepStatus::kOk) {
       fail(to_string(status).data());
@@ -266,6 +317,28 @@ TorqueCallback::~TorqueCallback() = default;
 ::franka::Torques TorqueCallback::operator()(const ::franka::RobotState& state,
                                              ::franka::Duration period) {
   return impl_->call(state, period);
+}
+int TorqueCallback::pending_grasp() const {
+  return impl_->pending;
+}
+void TorqueCallback::load_told(const robot::Payload& load) {
+  Impl& m = *impl_;
+  m.robot_gravity.set_payload(load);
+  if (m.k < 0) {
+    m.initial_load = load;  // the controller's ramp starts after its reset at the first call
+  } else {
+    m.controller.set_payload(load, kPayloadRampTime);
+  }
+  if (m.pending >= 0) {
+    m.next_grasp = static_cast<std::size_t>(m.pending) + 1;
+  } else {
+    // Before the first call: the grasps at t = 0.
+    while (m.next_grasp < m.scenario.grasps.size() &&
+           m.scenario.grasps[m.next_grasp].t <= 0.5 * kDt) {
+      ++m.next_grasp;
+    }
+  }
+  m.pending = -1;
 }
 std::string TorqueCallback::failure() const {
   return impl_->failure.data();

@@ -7,6 +7,7 @@
 #pragma once
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/franka/franka_backend.hpp>
+#include <ahqp/robot/payload.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/scenario/scenario.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
@@ -40,6 +41,20 @@ class TorqueCallback {
   /// One cycle. Never allocates, throws, locks or prints; the torque is always finite. Returns
   /// franka::MotionFinished at the scenario's end and at the end of a stop.
   ::franka::Torques operator()(const ::franka::RobotState& state, ::franka::Duration period);
+
+  /// A grasp of the scenario that changes the payload (`payload: true`) is due: the call at its
+  /// tick does not step the controller, it ends the motion (MotionFinished with the last desired
+  /// torque), since libfranka's setLoad is refused during a motion. The caller then tells the
+  /// robot (setLoad) and this callback (load_told()) and starts control() again with the same
+  /// callback: its clock follows the robot's (RobotState::time), so the scenario and the
+  /// controller go on where they were. Returns the grasp's index in scenario.grasps, or -1.
+  int pending_grasp() const;
+  /// The robot now adds the gravity of `load` (setLoad was accepted): our g(q) subtracted from
+  /// the command uses it at once, and the controller's model moves to it over
+  /// 0.2 s, the in-process runner's ramp at a grasp (scenario_runner.cpp). Clears pending_grasp()
+  /// and moves on to the next grasp. Before the first call (a grasp at t = 0), the controller's
+  /// ramp starts after its reset. Setup time: not real-time.
+  void load_told(const robot::Payload& load);
 
   /// Set once the callback has entered its stop (the reason and the time), else empty.
   std::string failure() const;

@@ -1,6 +1,7 @@
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
+#include <ahqp/scenario/scene_setup.hpp>
 #include <ahqp/scenario/scenario_stack.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
@@ -205,15 +206,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   // Seeded placement of the first item (box filling).
   const BoxFillingSection& box = scenario.box_filling;
-  std::mt19937_64 random(result.seed);
-  if (scenario.kind == ScenarioKind::kBoxFilling && !box.items.empty() &&
-      box.item1_x_max > box.item1_x_min) {
-    const int item1 = plant.body_id(box.items.front());
-    Eigen::Isometry3d X = plant.body_pose(item1);
-    std::uniform_real_distribution<double> uniform(box.item1_x_min, box.item1_x_max);
-    X.translation().x() = uniform(random);
-    plant.set_free_body_pose(item1, X);
-  }
+  place_seeded_items(plant, scenario, result.seed);
 
   // The controller's own model instance and an independent data for g(q) and the flange pose.
   robot::RobotData probe(model);

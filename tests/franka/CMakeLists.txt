@@ -69,7 +69,8 @@ endif()
 
 # The lift and disturbance scenarios through libfranka (`ahqp run --robot franka:127.0.0.1`
 # against `ahqp franka-sim` with the same file) give the in-process figures: the lift within
-# 2 mm, the same switches each within 20 ms (docs/franka.md states the tolerances and why).
+# 2 mm, the same switches each within 20 ms (docs/franka.md states the tolerances and why), with
+# libfranka's default 100 Hz low-pass on the torque command.
 foreach(name lift disturbance)
   set(_file "${AHQP_SOURCE_DIR}/scenarios/${name}.yaml")
   if(name STREQUAL "lift")
@@ -78,14 +79,52 @@ foreach(name lift disturbance)
     set(_figures --tolerance "limit_violations=0")
   endif()
   ahqp_franka_sim_test(franka_run_${name} SCENARIO ${_file} TIMEOUT 200
-    DRIVER_ARGS --sim-arg=--lockstep --inprocess --switch-tolerance 0.02 ${_figures}
-                --metric "reflexes=eq:0" --metric "missed_commands=eq:0"
+    DRIVER_ARGS --sim-arg=--lockstep --inprocess --switch-tolerance 0.02 --tool-tolerance 2.0
+                ${_figures} --metric "reflexes=eq:0" --metric "missed_commands=eq:0"
     CLIENT $<TARGET_FILE:ahqp_cli> run ${_file} --robot franka:{host} --out {out}/robot)
 endforeach()
+# --cutoff-frequency 1000 switches the filter off: then the run through libfranka is the
+# in-process run (the robot adds exactly the g(q) the backend subtracted), to round-off; with the
+# default 100 Hz it is not (the filter lags the command by ~1.6 ms).
+set(_lift "${AHQP_SOURCE_DIR}/scenarios/lift.yaml")
+ahqp_franka_sim_test(franka_run_lift_unfiltered SCENARIO ${_lift} TIMEOUT 200
+  DRIVER_ARGS --sim-arg=--lockstep --inprocess --switch-tolerance 0.0005 --tool-tolerance 1e-6
+              --tolerance "lift_mm=1e-6" --metric "reflexes=eq:0" --expect "torque filter off"
+  CLIENT $<TARGET_FILE:ahqp_cli> run ${_lift} --robot franka:{host} --out {out}/robot
+         --cutoff-frequency 1000)
+# A grasping scenario: box filling holds item 2 from t = 0, releases it at 10.5 s, takes item 3 at
+# 16 s and releases it at 26 s, all with payload: true. Each grasp ends the torque motion,
+# setLoad tells the robot the object (0.2 kg, its centre of mass from the scene, relative to the
+# flange), and the motion goes on: the simulated robot counts the setLoads on its clock, and the
+# run matches the in-process one (tool within 2 mm at every tick, the same switches within 20 ms).
+set(_box "${AHQP_SOURCE_DIR}/scenarios/box-filling.yaml")
+ahqp_franka_sim_test(franka_run_box_filling_payload SCENARIO ${_box} TIMEOUT 200
+  DRIVER_ARGS --sim-arg=--lockstep --inprocess --switch-tolerance 0.02 --tool-tolerance 2.0
+              --metric "reflexes=eq:0" --metric "missed_commands=eq:0" --metric "loads=eq:5"
+              --metric "loads.0.mass=eq:0" --metric "loads.1.mass=eq:0.2"
+              --metric "loads.1.com.2=ge:0.10" --metric "loads.1.com.2=le:0.16"
+              --metric "loads.2.mass=eq:0" --metric "loads.2.t=ge:10.5" --metric "loads.2.t=le:10.52"
+              --metric "loads.3.mass=eq:0.2" --metric "loads.3.t=ge:16.0" --metric "loads.3.t=le:16.02"
+              --metric "loads.4.mass=eq:0" --metric "loads.4.t=ge:26.0" --metric "loads.4.t=le:26.02"
+  CLIENT $<TARGET_FILE:ahqp_cli> run ${_box} --robot franka:{host} --out {out}/robot)
+# Bad --cutoff-frequency values are refused before connecting, naming the option and the range.
+foreach(bad 0 -5 1000.5 nan abc 50Hz)
+  add_test(NAME franka_run_cutoff_rejected_${bad}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.py --rc 1
+            "--expect=--cutoff-frequency '${bad}': expected a frequency in \\(0, 1000\\] Hz"
+            -- $<TARGET_FILE:ahqp_cli> run ${_lift} --robot franka:127.0.0.1 --out
+            ${_out}/cutoff_rejected --cutoff-frequency=${bad})
+  set_tests_properties(franka_run_cutoff_rejected_${bad} PROPERTIES LABELS franka TIMEOUT 60)
+endforeach()
+add_test(NAME franka_run_cutoff_needs_robot
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.py --rc 1
+          "--expect=--cutoff-frequency needs --robot"
+          -- $<TARGET_FILE:ahqp_cli> run ${_lift} --out ${_out}/cutoff_needs_robot
+          --cutoff-frequency 50)
+set_tests_properties(franka_run_cutoff_needs_robot PROPERTIES LABELS franka TIMEOUT 60)
 
 # Faults: each run ends in its documented stop (docs/franka.md), `ahqp run` exits 2 with the
 # reason, and the simulated robot saw no non-finite torque (that would be a tau_j_range reflex).
-set(_lift "${AHQP_SOURCE_DIR}/scenarios/lift.yaml")
 set(_run_lift $<TARGET_FILE:ahqp_cli> run ${_lift} --robot franka:{host} --out {out}/robot)
 # 25 commands dropped in a row at 2 s: the robot's communication reflex after 20.
 ahqp_franka_sim_test(franka_fault_dropped_commands SCENARIO ${_lift}

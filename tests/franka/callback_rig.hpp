@@ -17,7 +17,9 @@ namespace ahqp::franka::testing_support {
 
 // The lift scenario's controller and a plant at its start, as the backend builds them.
 struct Rig {
-  explicit Rig(double duration = -1.0)
+  // cutoff_frequency: the callback's low-pass (1000: off, so that a command is exactly τ − g(q)
+  // until the rate limit acts).
+  explicit Rig(double duration = -1.0, double cutoff_frequency = 1000.0)
       : scenario(scenario::load_scenario(std::string(AHQP_SOURCE_DIR) + "/scenarios/lift.yaml")),
         model(robot::RobotModel::load(scenario.robot_model, scenario.robot_limits)),
         gravity_data(model) {
@@ -36,7 +38,8 @@ struct Rig {
     for (int id = 0; id < controller->stack().num_tasks(); ++id) {
       if (auto* t = dynamic_cast<tasks::TargetTask*>(&controller->stack().task(id))) target = t;
     }
-    callback.emplace(scenario, model, *controller, target, FrankaRunOptions{}, result);
+    options.cutoff_frequency = cutoff_frequency;
+    callback.emplace(scenario, model, *controller, target, options, result);
     state.tau_J_d = {};
   }
   // The robot's state from the plant; tau_J_d is the last command (as the robot reports it).
@@ -64,6 +67,7 @@ struct Rig {
   std::optional<controller::Controller> controller;
   tasks::TargetTask* target = nullptr;
   scenario::RunResult result;
+  FrankaRunOptions options;
   std::optional<TorqueCallback> callback;
   ::franka::RobotState state{};
 };

@@ -14,14 +14,41 @@ simulator does not exit 0 after the client disconnects, or when a metric of the 
 metrics.json fails its comparison (OP: lt, le, eq, ge, gt).
 """
 import argparse
+import csv
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import threading
 
 CHILDREN = []
+
+
+def compare_tool(reference_log, robot_log, tolerance_mm):
+    """The largest distance between the two logs' tool positions at the same t (mm)."""
+    def rows(path):
+        with open(path) as f:
+            return {round(float(r["t"]), 6): (float(r["x_a_x"]), float(r["x_a_y"]),
+                                               float(r["x_a_z"]), r["status"])
+                    for r in csv.DictReader(f)}
+    ref, rob = rows(reference_log), rows(robot_log)
+    common = sorted(set(ref) & set(rob))
+    if len(common) < 0.99 * len(ref):
+        return ["the logs share %d of %d ticks" % (len(common), len(ref))]
+    worst, at = 0.0, 0.0
+    for t in common:
+        d = 1e3 * sum((x - y) ** 2 for x, y in zip(ref[t][:3], rob[t][:3])) ** 0.5
+        if d > worst:
+            worst, at = d, t
+    no_step = sum(1 for t in common if "no_step" in rob[t][3])
+    print("tool position: largest difference %.4f mm at t = %.3f s over %d ticks (%d without a "
+          "step through libfranka)" % (worst, at, len(common), no_step))
+    if not worst <= tolerance_mm:
+        return ["the tool positions differ by %.4f mm > %g mm at t = %.3f s" %
+                (worst, tolerance_mm, at)]
+    return []
 
 
 def main():
@@ -45,6 +72,9 @@ def main():
                    "and compare its metrics.json with the client's OUT/robot/metrics.json")
     p.add_argument("--tolerance", action="append", default=[],
                    help="KEY=ABS: |in-process - robot| of metric KEY at most ABS")
+    p.add_argument("--tool-tolerance", type=float, default=-1.0,
+                   help="the tool position (log.csv x_a) of the two runs at every common tick "
+                   "within this many mm")
     p.add_argument("--switch-tolerance", type=float, default=-1.0,
                    help="the same switches (count and direction), each within this many s")
     if "--" not in sys.argv:
@@ -53,6 +83,10 @@ def main():
     a = p.parse_args(sys.argv[1:split])
     client = [c.replace("{host}", "127.0.0.1").replace("{out}", a.out)
               for c in sys.argv[split + 1:]]
+    # The test's own output folder, fresh each run (`ahqp run` refuses a folder holding files an
+    # earlier run did not list in its manifest, e.g. from an older build).
+    if os.path.isdir(a.out):
+        shutil.rmtree(a.out)
     os.makedirs(a.out, exist_ok=True)
     if a.inprocess:
         inproc = subprocess.run([a.ahqp, "run", a.scenario, "--out", os.path.join(a.out, "inproc")],
@@ -151,6 +185,9 @@ def main():
                   (key, reference[key], robot[key], difference, tol))
             if not difference <= float(tol):
                 failures.append("%s differs by %.6g > %s" % (key, difference, tol))
+        if a.tool_tolerance >= 0:
+            failures += compare_tool(os.path.join(a.out, "inproc", "log.csv"),
+                                     os.path.join(a.out, "robot", "log.csv"), a.tool_tolerance)
         if a.switch_tolerance >= 0:
             s_ref, s_rob = reference["switches"], robot["switches"]
             print("switches in-process %s\nswitches through libfranka %s" % (s_ref, s_rob))

@@ -137,6 +137,119 @@ TEST(TorqueCallback, ControllerFaultStopsWithDampingThenFinishes) {
   EXPECT_NE(rig.callback->failure().find("; stopped"), std::string::npos);
 }
 
+// libfranka's control() low-pass (the default 100 Hz): each command is the first-order filter
+// y = y_last + a (x - y_last), a = dt / (dt + 1 / (2 pi f)), of τ − g(q) against tau_J_d, then
+// the rate limit; recomputed here from the formula of Robot::control's documentation.
+TEST(TorqueCallback, LowPassFiltersTheCommandAgainstTauJd) {
+  const double f = 100.0, dt = 1e-3;
+  Rig rig(-1.0, f);
+  const double a = dt / (dt + 1.0 / (2.0 * M_PI * f));
+  robot::RobotData g_data(rig.model);
+  long filtered = 0;
+  double largest_filter_effect = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    rig.measure();
+    const std::array<double, 7> tau_last = rig.state.tau_J_d;
+    const ::franka::Torques out = (*rig.callback)(rig.state, ::franka::Duration(k == 0 ? 0 : 1));
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q(i) = rig.state.q[static_cast<std::size_t>(i)];
+    robot::update(rig.model, g_data, q, Eigen::VectorXd::Zero(7));
+    const Eigen::VectorXd x = rig.controller->data().tau - robot::gravity(g_data);
+    double step = 0.0;
+    for (std::size_t i = 0; i < 7; ++i) step = std::max(step, std::abs(out.tau_J[i] - tau_last[i]));
+    ASSERT_LE(step, 1.0 + 1e-9) << "tick " << k;
+    if (step < 0.999) {
+      for (int i = 0; i < 7; ++i) {
+        const auto j = static_cast<std::size_t>(i);
+        const double expected = tau_last[j] + a * (x(i) - tau_last[j]);
+        ASSERT_NEAR(out.tau_J[j], expected, 1e-9) << "tick " << k << " joint " << i;
+        largest_filter_effect = std::max(largest_filter_effect, std::abs(x(i) - out.tau_J[j]));
+      }
+      ++filtered;
+    }
+    rig.apply(out);
+  }
+  EXPECT_GT(filtered, 1400);
+  // The filter did act (the command is not τ − g itself).
+  EXPECT_GT(largest_filter_effect, 1e-3);
+}
+
+// A payload grasp: the call at its tick ends the motion without a step (setLoad is refused
+// during a motion); after load_told() the next motion goes on on the robot's clock (the ticks of
+// the gap are logged as no_step) and subtracts the gravity of the load the robot now adds.
+TEST(TorqueCallback, PayloadGraspEndsTheMotionAndResumesWithTheLoad) {
+  Rig rig(0.2);
+  scenario::GraspEvent grasp;
+  grasp.t = 0.05;
+  grasp.object = "item";
+  grasp.attach = true;
+  grasp.payload = true;
+  rig.scenario.grasps.push_back(grasp);
+  robot::Payload load;
+  load.mass = 1.5;
+  load.com = Eigen::Vector3d(0.0, 0.0, 0.1);
+  robot::RobotData g_data(rig.model);
+  g_data.set_payload(load);
+  long time_ms = 100;  // the robot's clock (RobotState::time) at the first call
+  bool resumed = false;
+  int checked = 0;
+  for (int call = 0; call < 200; ++call) {
+    rig.measure();
+    rig.state.time = ::franka::Duration(static_cast<std::uint64_t>(time_ms));
+    const bool first_of_motion = call == 0 || resumed;
+    const ::franka::Torques out =
+        (*rig.callback)(rig.state, ::franka::Duration(first_of_motion ? 0 : 1));
+    resumed = false;
+    ASSERT_TRUE(finite(out.tau_J));
+    if (time_ms - 100 == 50) {
+      // The grasp's tick: no step, the last desired torque held, the motion finished.
+      EXPECT_TRUE(out.motion_finished);
+      EXPECT_EQ(rig.callback->pending_grasp(), 0);
+      for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(out.tau_J[i], rig.state.tau_J_d[i]);
+      EXPECT_EQ(rig.callback->logged(), 50);
+      rig.apply(out);
+      rig.callback->load_told(load);
+      EXPECT_EQ(rig.callback->pending_grasp(), -1);
+      // The robot holds for 5 ms (setLoad, the next Move); the plant runs on under the hold.
+      for (int gap = 0; gap < 5; ++gap) rig.apply(::franka::Torques(rig.state.tau_J_d));
+      time_ms += 6;
+      rig.state.tau_J_d = {};  // a new motion starts from zero torque
+      resumed = true;
+      continue;
+    }
+    ASSERT_FALSE(out.motion_finished && time_ms - 100 < 199) << "at " << time_ms;
+    if (time_ms - 100 > 56) {
+      // After the grasp: τ − g(q) with the load (where the rate limit does not act).
+      Eigen::VectorXd q(7);
+      for (int i = 0; i < 7; ++i) q(i) = rig.state.q[static_cast<std::size_t>(i)];
+      robot::update(rig.model, g_data, q, Eigen::VectorXd::Zero(7));
+      const Eigen::VectorXd expected = rig.controller->data().tau - robot::gravity(g_data);
+      double step = 0.0;
+      for (std::size_t i = 0; i < 7; ++i)
+        step = std::max(step, std::abs(out.tau_J[i] - rig.state.tau_J_d[i]));
+      if (step < 0.999) {
+        for (int i = 0; i < 7; ++i)
+          EXPECT_NEAR(out.tau_J[static_cast<std::size_t>(i)], expected(i), 1e-9);
+        ++checked;
+      }
+    }
+    rig.apply(out);
+    if (out.motion_finished) break;
+    ++time_ms;
+  }
+  EXPECT_GT(checked, 100);
+  // One log row per tick of the robot's clock, the gap's six without a step.
+  ASSERT_EQ(rig.callback->logged(), 200);
+  int no_step = 0;
+  for (long k = 0; k < 200; ++k) {
+    const auto& row = rig.result.log.samples[static_cast<std::size_t>(k)];
+    EXPECT_NEAR(row.t, static_cast<double>(k) * 1e-3, 1e-12);
+    if (row.status == "no_step") ++no_step;
+  }
+  EXPECT_EQ(no_step, 6);
+  EXPECT_TRUE(rig.callback->failure().empty());
+}
+
 TEST(TorqueCallback, EndsAtTheScenarioDuration) {
   Rig rig(0.05);
   for (int k = 0; k < 50; ++k) {

@@ -5,6 +5,7 @@
 #pragma once
 #include <ahqp/scenario/scenario.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -52,7 +53,15 @@ struct FciSimReport {
   int motions = 0;                    ///< Move commands accepted
   std::vector<std::string> reflexes;  ///< "t=… s: error_name[, …]" per reflex
   int recoveries = 0;                 ///< automatic error recoveries performed
-  std::string end;                    ///< why the connection ended
+  /// Each accepted setLoad: t (s, on the scenario clock once it runs, else since connecting),
+  /// the mass (kg) and the centre of mass in the flange frame (m).
+  struct Load {
+    double t = 0.0;
+    double mass = 0.0;
+    std::array<double, 3> com{};
+  };
+  std::vector<Load> loads;
+  std::string end;  ///< why the connection ended
 };
 
 /// Loads the scenario's model and scene, listens on settings.address:command_port, serves one

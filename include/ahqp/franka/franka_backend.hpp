@@ -25,6 +25,9 @@ struct CollisionBehavior {
 /// (contact) thresholds are half of them.
 CollisionBehavior interaction_collision_behavior();
 
+/// libfranka's default low-pass cutoff of Robot::control (franka::kDefaultCutoffFrequency, Hz).
+inline constexpr double kDefaultTorqueCutoffHz = 100.0;
+
 struct FrankaRunOptions {
   std::string host;  ///< the robot's (or franka-sim's) address
   /// RealtimeConfig::kEnforce when true (a PREEMPT_RT kernel and SCHED_FIFO are required), else
@@ -34,9 +37,10 @@ struct FrankaRunOptions {
   /// automaticErrorRecovery() so that the robot is ready again (the run is not resumed).
   bool automatic_error_recovery = false;
   /// Low-pass cutoff (Hz) on the torque command against tau_J_d, as libfranka's control()
-  /// offers; franka::kMaxCutoffFrequency (1000) switches it off (the default: the in-process
-  /// controller has no filter either).
-  double cutoff_frequency = 1000.0;
+  /// applies it (a first-order filter, then the rate limit); in (0, 1000]. The default is
+  /// libfranka's franka::kDefaultCutoffFrequency (100 Hz); franka::kMaxCutoffFrequency (1000)
+  /// switches it off (the in-process controller has no filter).
+  double cutoff_frequency = kDefaultTorqueCutoffHz;
   CollisionBehavior collision = interaction_collision_behavior();
 };
 
