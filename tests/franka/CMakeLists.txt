@@ -175,4 +175,54 @@ if(AHQP_LIBFRANKA_EXAMPLES_DIR)
     DRIVER_ARGS ${_shim} --sim-arg=--lockstep
                 --expect "Server reports error when loading model library"
     CLIENT ${_examples}/joint_impedance_control {host})
+  # The other examples that use the model library end the same way, before any motion (their own
+  # exit status: print_joint_poses returns -1, the two controllers catch and return 0).
+  foreach(example print_joint_poses force_control cartesian_impedance_control)
+    if(example STREQUAL "print_joint_poses")
+      set(_rc 255)
+    else()
+      set(_rc 0)
+    endif()
+    ahqp_franka_sim_test(franka_example_${example}_model_refused SCENARIO ${_quiet}
+      DRIVER_ARGS ${_shim} --sim-arg=--lockstep --client-rc ${_rc}
+                  --expect "Server reports error when loading model library"
+                  --metric "motions=eq:0" --metric "reflexes=eq:0"
+      CLIENT ${_examples}/${example} {host})
+  endforeach()
+  # The other Cartesian generators (velocity, pose with the elbow): the move to the start runs,
+  # then the Cartesian motion is refused.
+  foreach(example generate_cartesian_velocity_motion generate_elbow_motion)
+    ahqp_franka_sim_test(franka_example_${example}_refused SCENARIO ${_quiet}
+      DRIVER_ARGS ${_shim} --sim-arg=--lockstep --client-rc 255
+                  --expect "Finished moving to initial joint configuration"
+                  --expect "Move command rejected: command not possible in the current mode"
+                  --metric "motions=eq:1" --metric "reflexes=eq:0"
+      CLIENT ${_examples}/${example} {host})
+  endforeach()
+  # generate_consecutive_motions: the move to the start, then five 8 s joint velocity motions of
+  # joint 3 (each ends where it started), with libfranka's 10 N·m / 10 N thresholds: no reflex.
+  ahqp_franka_sim_test(franka_example_generate_consecutive_motions SCENARIO ${_quiet}
+    DRIVER_ARGS ${_shim} --sim-arg=--lockstep
+                --expect "Finished moving to initial joint configuration"
+                --expect "(?s)(Finished motion\..*){5}Finished\."
+                --reject "Running error recovery" --metric "reflexes=eq:0" --metric "motions=eq:6"
+                --q-end "0,-0.785398163,0,-2.356194490,0,1.570796327,0.785398163"
+    CLIENT ${_examples}/generate_consecutive_motions {host})
+  # motion_with_control: a joint velocity generator on joint 4 and the example's own PD torque
+  # controller on q_d (the external controller beside a generator): joint 4 moves by the
+  # integral of its velocity profile, sum_k v_k dt = 1.000 rad (1 s sin^2 ramp to 0.5 rad/s,
+  # 1 s at 0.5 rad/s, 1 s down), the PD's other joints stay (0.01 rad).
+  ahqp_franka_sim_test(franka_example_motion_with_control SCENARIO ${_quiet}
+    DRIVER_ARGS ${_shim} --sim-arg=--lockstep
+                --expect "Finished moving to initial joint configuration"
+                --reject "aborted" --metric "reflexes=eq:0" --metric "motions=eq:2"
+                --q-end "0,-0.785398163,0,-1.356194490,0,1.570796327,0.785398163"
+    CLIENT ${_examples}/motion_with_control {host})
+  # joint_point_to_point_motion: examples_common's MotionGenerator to a goal given on the command
+  # line, at speed factor 0.3.
+  ahqp_franka_sim_test(franka_example_joint_point_to_point_motion SCENARIO ${_quiet}
+    DRIVER_ARGS ${_shim} --sim-arg=--lockstep --expect "Motion finished"
+                --metric "reflexes=eq:0" --metric "motions=eq:1"
+                --q-end "0.2,-0.5,0.1,-2.2,0.1,1.8,0.6"
+    CLIENT ${_examples}/joint_point_to_point_motion {host} 0.2 -0.5 0.1 -2.2 0.1 1.8 0.6 0.3)
 endif()
