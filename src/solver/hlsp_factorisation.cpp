@@ -25,6 +25,20 @@ void HlspWorkspace::factorize() {
   // soft rows refactorises the least-squares part alone.
   if (!hard_valid_) {
     rotated_.leftCols(d) = basis_.leftCols(d);
+    // Bound rows first: while the basis is still a signed permutation (no level has fixed a
+    // direction yet, or only bound rows have) each of them swaps two columns in O(n), and every
+    // general row after them reflects only the columns they left, instead of a dense basis.
+    int bounds = 0;
+    int general = 0;
+    for (int j = 0; j < num_active_hard_; ++j) {
+      const int id = active_hard_[j];
+      if (row_index_[id] >= 0) {
+        active_hard_[bounds++] = id;
+      } else {
+        order_ids_[general++] = id;
+      }
+    }
+    std::copy_n(order_ids_.begin(), general, active_hard_.begin() + bounds);
     int r = 0;
     int kept = 0;
     for (int j = 0; j < num_active_hard_; ++j) {

@@ -69,6 +69,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   saved_ids_.assign(rows + 1, 0);
   saved_sides_.assign(rows + 1, 0);
   kept_ids_.assign(rows + 1, 0);
+  order_ids_.assign(rows + 1, 0);
   kept_sides_.assign(rows + 1, 0);
   fixed_ids_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
 

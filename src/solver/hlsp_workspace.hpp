@@ -131,7 +131,8 @@ class HlspWorkspace {
   int saved_count_ = 0;
   bool restarted_cold_ = false;  // the current level was restarted by the anti-cycling guard
   std::vector<signed char> saved_sides_;
-  std::vector<int> kept_ids_;  // scratch of try_warm_jump
+  std::vector<int> kept_ids_;   // scratch of try_warm_jump
+  std::vector<int> order_ids_;  // scratch of factorize
   std::vector<signed char> kept_sides_;
   std::vector<int> fixed_ids_;  // rows to fix at the end of a level (-1 - i: equality row i)
 
