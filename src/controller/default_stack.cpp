@@ -6,6 +6,7 @@
 #include <ahqp/tasks/yield_task.hpp>
 
 #include <memory>
+#include <stdexcept>
 
 namespace ahqp::controller {
 
@@ -28,6 +29,14 @@ Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptio
   // x_d limits are never traded against them, and they hold whenever the kinematic limits leave
   // a torque-feasible motion (docs/notation.md, "torque rows").
   const int torque = options.torque_limits ? stack.add_level("torque") : -1;
+  std::vector<int> extra_levels;
+  for (const ExtraLevel& level : options.extra_levels) {
+    extra_levels.push_back(stack.add_level(level.name));
+    if (extra_levels.back() < 0) {
+      throw std::invalid_argument("default stack: the extra level name '" + level.name +
+                                  "' is already used");
+    }
+  }
   const int clik = stack.add_level("clik");
   const int target = stack.add_level("target");
   const int posture = stack.add_level("posture");
@@ -49,6 +58,14 @@ Stack make_default_stack(const robot::RobotModel& model, const DefaultStackOptio
   if (options.torque_limits) {
     made.torque_limits = stack.add_task(
         std::make_shared<tasks::TorqueLimitsConstraint>(options.torque_scale), torque);
+  }
+  for (std::size_t k = 0; k < options.extra_levels.size(); ++k) {
+    for (const ExtraLevel::Entry& entry : options.extra_levels[k].tasks) {
+      made.extra.push_back(stack.add_task(entry.task, extra_levels[k], entry.active));
+      if (made.extra.back() < 0) {
+        throw std::invalid_argument("default stack: an extra task is empty or its name is used");
+      }
+    }
   }
   made.clik = stack.add_task(std::make_shared<tasks::ClikTask>(options.K_p), clik);
   if (layout.augmented()) {

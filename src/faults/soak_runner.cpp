@@ -1,6 +1,7 @@
 #include <ahqp/analysis/limit_checker.hpp>
 #include <ahqp/analysis/recovery.hpp>
 #include <ahqp/analysis/run_log.hpp>
+#include <ahqp/controller/control_loop.hpp>
 #include <ahqp/controller/default_stack.hpp>
 #include <ahqp/faults/faulty_robot.hpp>
 #include <ahqp/faults/soak_runner.hpp>
@@ -10,7 +11,6 @@
 #include <ahqp/tasks/target_task.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -116,6 +116,56 @@ PlantRig make_rig(const sim::PlantSettings& settings, int n) {
   return rig;
 }
 
+/// The soak's part of a tick, between the controller's tick and the robot's write: the figures
+/// and the episode's log row.
+struct SoakObserver final : controller::StepObserver {
+  SoakReport* report = nullptr;
+  analysis::RunLog* log = nullptr;
+  std::vector<float>* tick_us = nullptr;
+  const controller::Controller* controller = nullptr;
+  long k = 0;
+  double t = 0.0;
+  Eigen::Vector3d f_tcp = Eigen::Vector3d::Zero();
+  long entry_tick = -1;        // the tick the safe state latched, if it did
+  double max_deviation = 0.0;  // over the constrained ticks outside a safe state
+
+  void on_command(const controller::StepRecord& r) override { record(r); }
+  void on_step(const controller::StepRecord& r) override {
+    // A non-finite torque is not written (and has no on_command): it is counted all the same.
+    if (r.status == controller::StepStatus::kBadCommand) record(r);
+  }
+  void record(const controller::StepRecord& r) {
+    tick_us->push_back(static_cast<float>(r.tick_us));
+    report->worst_tick_us = std::max(report->worst_tick_us, r.tick_us);
+    const controller::ControllerData& d = *r.data;
+    const controller::TickStatus status = d.status;
+    if (entry_tick < 0 && d.safe_state) entry_tick = k;
+    if (!d.safe_state && d.behaviour == controller::Behaviour::kConstrained) {
+      max_deviation = std::max(max_deviation, controller->supervisor().deviation());
+    }
+    if (!d.tau.allFinite()) ++report->nan_torques;
+    if (status == controller::TickStatus::kSolverIterationLimit) ++report->solver_iteration_limits;
+    analysis::RunLogSample& s = log->samples[static_cast<std::size_t>(k)];
+    s.t = t;
+    s.behaviour = to_string(d.behaviour);
+    s.q = r.state->q;
+    s.dq = r.state->dq;
+    s.q_d = d.q_d;
+    s.dq_d = d.dq_d;
+    s.tau = d.tau;
+    s.x_a = pose7(d.context.X_Wa);
+    s.x_d = pose7(d.X_Wd);
+    s.xdot_d = d.xdot_d;
+    s.f_h = f_tcp;
+    s.solve_us = d.solve_us;
+    s.status = to_string(status);
+    if (d.saturated) s.status += "+tau_saturated";
+    if (d.rate_limited) s.status += "+rate_limited";
+    hash_vector(report->digest, d.tau);
+    hash_vector(report->digest, r.state->q);
+  }
+};
+
 /// What an episode draws from the seed.
 struct EpisodePlan {
   EpisodeFault fault = EpisodeFault::kNone;
@@ -199,13 +249,21 @@ SoakReport run_soak(const SoakSettings& settings) {
 
   SoakReport report;
   SeededRandom random(settings.seed);
-  robot::RobotState state;
-  state.resize(n);
   analysis::RunLog log;
   log.num_joints = n;
   std::vector<float> tick_us;
   tick_us.reserve(static_cast<std::size_t>(std::min<long>(settings.ticks, 20'000'000)));
   FaultSchedule schedule(8, n);
+  SoakObserver observer;
+  observer.report = &report;
+  observer.log = &log;
+  observer.tick_us = &tick_us;
+  observer.controller = &controller;
+  // One control loop per plant variant (the loop holds the robot it reads and writes).
+  std::vector<std::unique_ptr<controller::ControlLoop>> loops;
+  for (PlantRig& rig : rigs) {
+    loops.push_back(std::make_unique<controller::ControlLoop>(controller, *rig.robot, &observer));
+  }
 
   while (report.ticks < settings.ticks) {
     const long episode = report.episodes++;
@@ -295,12 +353,17 @@ SoakReport run_soak(const SoakSettings& settings) {
       own_rig = std::make_unique<PlantRig>(make_rig(custom, n));
     }
     PlantRig& rig = own_rig ? *own_rig : rigs[static_cast<std::size_t>(episode % 2)];
+    std::unique_ptr<controller::ControlLoop> own_loop;
+    if (own_rig) {
+      own_loop = std::make_unique<controller::ControlLoop>(controller, *rig.robot, &observer);
+    }
+    controller::ControlLoop& loop =
+        own_loop ? *own_loop : *loops[static_cast<std::size_t>(episode % 2)];
 
     // ---- reset everything to the episode's start ----
     rig.plant->reset(q0, zero);
     set_plant_payload(*rig.plant, 0.0);
     rig.robot->set_schedule(schedule);
-    rig.robot->read_state(state);
     controller.set_payload(robot::Payload{});
     stack.activate(target_id);
     stack.deactivate(yield_id);
@@ -311,13 +374,15 @@ SoakReport run_soak(const SoakSettings& settings) {
     planes.set_plane(0, open);
     open.normal = -Eigen::Vector3d::UnitX();
     planes.set_plane(1, open);
-    controller.reset(state.q, state.dq);
+    // Reads the robot once: the episode's first tick runs on this reading.
+    const controller::StepStatus reset = loop.reset();
     target_task.reset_target(controller.data().X_Wd);
     Eigen::Isometry3d X_Wt = controller.data().X_Wd;
     X_Wt.translation() = plan.target;
     target_task.set_target(X_Wt);
     const int switches_before = controller.supervisor().num_events();
-    double max_deviation = 0.0;  // over the constrained ticks outside a safe state
+    observer.entry_tick = -1;
+    observer.max_deviation = 0.0;
     if (plan.fault != EpisodeFault::kNone) {
       ++report.faults_injected;
       ++report.injected_by_kind[static_cast<std::size_t>(plan.fault)];
@@ -326,11 +391,10 @@ SoakReport run_soak(const SoakSettings& settings) {
     // ---- the ticks ----
     log.samples.resize(static_cast<std::size_t>(E));
     long k = 0;
-    long entry_tick = -1;      // the tick the safe state latched, if it did
     double flange_mass = 0.0;  // the plant's payload: grasped object plus unannounced load
-    bool plant_failed = false;
-    for (; k < E; ++k) {
-      if (k > 0) rig.robot->read_state(state);
+    bool plant_failed = reset != controller::StepStatus::kOk;
+    bool bad_command = false;
+    for (; k < E && !plant_failed; ++k) {
       const double t = static_cast<double>(k) * dt;
       if (k == plan.grasp_tick) {
         controller.set_payload(compact_payload(plan.grasp_mass), kGraspRampTime);
@@ -359,41 +423,16 @@ SoakReport run_soak(const SoakSettings& settings) {
       if (plan.fault == EpisodeFault::kPersonPull && k >= plan.fault_tick) f_tcp += plan.pull_force;
       rig.plant->set_point_force(rig.tcp, f_tcp);
 
-      const auto start = std::chrono::steady_clock::now();
-      const controller::TickStatus status = controller.tick(state.q, state.dq);
-      const auto stop = std::chrono::steady_clock::now();
-      const double us = std::chrono::duration<double, std::micro>(stop - start).count();
-      tick_us.push_back(static_cast<float>(us));
-      report.worst_tick_us = std::max(report.worst_tick_us, us);
-
-      const controller::ControllerData& d = controller.data();
-      if (entry_tick < 0 && d.safe_state) entry_tick = k;
-      if (!d.safe_state && d.behaviour == controller::Behaviour::kConstrained) {
-        max_deviation = std::max(max_deviation, controller.supervisor().deviation());
+      observer.k = k;
+      observer.t = t;
+      observer.f_tcp = f_tcp;
+      const controller::StepStatus status = loop.step();
+      if (status == controller::StepStatus::kBadCommand) {
+        bad_command = true;
+        ++k;
+        break;
       }
-      if (!d.tau.allFinite()) ++report.nan_torques;
-      if (status == controller::TickStatus::kSolverIterationLimit) ++report.solver_iteration_limits;
-      analysis::RunLogSample& s = log.samples[static_cast<std::size_t>(k)];
-      s.t = t;
-      s.behaviour = to_string(d.behaviour);
-      s.q = state.q;
-      s.dq = state.dq;
-      s.q_d = d.q_d;
-      s.dq_d = d.dq_d;
-      s.tau = d.tau;
-      s.x_a = pose7(d.context.X_Wa);
-      s.x_d = pose7(d.X_Wd);
-      s.xdot_d = d.xdot_d;
-      s.f_h = f_tcp;
-      s.solve_us = d.solve_us;
-      s.status = to_string(status);
-      if (d.saturated) s.status += "+tau_saturated";
-      if (d.rate_limited) s.status += "+rate_limited";
-      hash_vector(report.digest, d.tau);
-      hash_vector(report.digest, state.q);
-
-      rig.robot->write_torque(state.t, d.tau);
-      if (rig.plant->last_status() != sim::PlantStatus::kOk) {
+      if (!controller::continues(status) || rig.plant->last_status() != sim::PlantStatus::kOk) {
         plant_failed = true;
         ++k;
         break;
@@ -405,7 +444,7 @@ SoakReport run_soak(const SoakSettings& settings) {
       ++report.switched_by_kind[kind_index];
     }
     report.max_deviation_by_kind[kind_index] =
-        std::max(report.max_deviation_by_kind[kind_index], max_deviation);
+        std::max(report.max_deviation_by_kind[kind_index], observer.max_deviation);
     log.samples.resize(static_cast<std::size_t>(k));
 
     // ---- the episode against the limits and the documented outcome ----
@@ -416,7 +455,8 @@ SoakReport run_soak(const SoakSettings& settings) {
     report.violations_by_kind[static_cast<std::size_t>(plan.fault)] += check.violation_count;
     for (const analysis::LimitViolation& v : check.violations) {
       ++report.violations_by_quantity[v.quantity];
-      const bool at_entry = (entry_tick >= 0 && (v.tick == entry_tick || v.tick == entry_tick + 1));
+      const bool at_entry = (observer.entry_tick >= 0 &&
+                             (v.tick == observer.entry_tick || v.tick == observer.entry_tick + 1));
       if (at_entry) ++report.violations_at_safe_state_entry;
     }
     report.max_excess = std::max(report.max_excess, check.max_excess);
@@ -473,7 +513,9 @@ SoakReport run_soak(const SoakSettings& settings) {
     report.braking_exits += d.braking_exits;
     if (d.braking) ++report.episodes_ending_braked;
     std::string wrong;
-    if (plant_failed) {
+    if (bad_command) {
+      wrong = "a non-finite torque (not written; the episode ended)";
+    } else if (plant_failed) {
       ++report.plant_faults;
       wrong = "the plant faulted: " + std::string(rig.plant->last_warning_name());
     } else if (plan.fault == EpisodeFault::kNone) {

@@ -6,4 +6,4 @@ ahqp_add_library(render
   SOURCES snapshot_renderer.cpp egl_context.cpp log_plots.cpp overlay_drawing.cpp
           video_writer.cpp live_window.cpp
   PUBLIC_DEPS Eigen3::Eigen ahqp::analysis
-  PRIVATE_DEPS mujoco::mujoco glfw ${AHQP_LODEPNG_LIBRARY} ${AHQP_EGL_LIBRARY})
+  PRIVATE_DEPS ahqp::robot mujoco::mujoco glfw ${AHQP_LODEPNG_LIBRARY} ${AHQP_EGL_LIBRARY})

@@ -1,5 +1,6 @@
 #include <ahqp/render/live_window.hpp>
 
+#include "../robot/mujoco_error_handlers.hpp"
 #include "overlay_drawing.hpp"
 
 #include <GLFW/glfw3.h>
@@ -202,6 +203,7 @@ LiveWindow::LiveWindow(const mjModel_* model, int grab_body, const WindowSetting
     static_cast<Impl*>(glfwGetWindowUserPointer(w))->on_key(key, action);
   });
 
+  robot::detail::install_mujoco_handlers();
   impl_->model = mj_copyModel(nullptr, model);
   if (!impl_->model) throw RenderError("window: cannot copy the model");
   impl_->data = mj_makeData(impl_->model);

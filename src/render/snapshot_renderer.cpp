@@ -1,5 +1,6 @@
 #include <ahqp/render/snapshot_renderer.hpp>
 
+#include "../robot/mujoco_error_handlers.hpp"
 #include "egl_context.hpp"
 #include "overlay_drawing.hpp"
 
@@ -42,8 +43,13 @@ SnapshotRenderer::SnapshotRenderer(const std::filesystem::path& scene_file,
   if (!std::filesystem::exists(scene_file)) {
     throw RenderError(scene_file.string() + ": no such scene file");
   }
+  robot::detail::install_mujoco_handlers();
   char error[1000] = "";
-  impl_->model = mj_loadXML(scene_file.c_str(), nullptr, error, sizeof error);
+  try {
+    impl_->model = mj_loadXML(scene_file.c_str(), nullptr, error, sizeof error);
+  } catch (const robot::detail::MujocoAbort& e) {
+    throw RenderError(scene_file.string() + ": MuJoCo error: " + e.what());
+  }
   if (!impl_->model) throw RenderError(scene_file.string() + ": " + error);
   set_up(scene_file.string());
 }
@@ -52,6 +58,7 @@ SnapshotRenderer::SnapshotRenderer(const mjModel_* model, const SnapshotSettings
     : settings_(settings), impl_(std::make_unique<Impl>()) {
   check_size();
   if (!model) throw RenderError("snapshot: no model given");
+  robot::detail::install_mujoco_handlers();
   impl_->model = mj_copyModel(nullptr, model);
   if (!impl_->model) throw RenderError("snapshot: cannot copy the model");
   set_up("the given model");

@@ -4,7 +4,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 ahqp_add_library(robot
-  SOURCES error_text.cpp limits_file.cpp mujoco_handlers.cpp payload.cpp robot_data.cpp robot_description.cpp
+  SOURCES error_text.cpp limits_file.cpp mujoco_error_handlers.cpp payload.cpp robot_data.cpp robot_description.cpp
     robot_model.cpp urdf_check.cpp urdf_limits.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS mujoco::mujoco yaml-cpp urdfdom::urdfdom_model)

@@ -1,4 +1,5 @@
 // RobotData and the per-tick functions: update, poses, Jacobians, dynamics, payload.
+#include "mujoco_error_handlers.hpp"
 #include "parallel_axis.hpp"
 #include "robot_model_impl.hpp"
 
@@ -23,8 +24,12 @@ Eigen::Matrix3d body_inertia_matrix(const mjModel* m, int body) {
 RobotData::RobotData(const RobotModel& model) : impl_(std::make_unique<RobotDataImpl>()) {
   const RobotModelImpl& mi = model.impl();
   RobotDataImpl& d = *impl_;
-  d.mj_model.reset(mj_copyModel(nullptr, mi.mj_model.get()));
-  d.mj_data.reset(mj_makeData(d.mj_model.get()));
+  try {
+    d.mj_model.reset(mj_copyModel(nullptr, mi.mj_model.get()));
+    d.mj_data.reset(mj_makeData(d.mj_model.get()));
+  } catch (const detail::MujocoAbort& e) {
+    throw ModelError(mi.file.string() + ": MuJoCo error: " + e.what());
+  }
   if (!d.mj_model || !d.mj_data) throw ModelError(mi.file.string() + ": out of memory");
   const mjModel* m = d.mj_model.get();
   const auto n = static_cast<Eigen::Index>(model.num_joints());

@@ -1,5 +1,6 @@
 // RobotModel: loads a robot folder (robot.yaml), or an MJCF/URDF file through MuJoCo and the
 // limits file beside it.
+#include "mujoco_error_handlers.hpp"
 #include "robot_model_impl.hpp"
 #include "urdf_check.hpp"
 #include "urdf_limits.hpp"
@@ -36,7 +37,12 @@ MjModelPtr load_mujoco_model(const std::filesystem::path& file) {
   }
   check_if_urdf(file);  // urdfdom first: MuJoCo crashes on some invalid URDF
   std::array<char, 1024> error{};
-  MjModelPtr model(mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size()));
+  MjModelPtr model;
+  try {
+    model.reset(mj_loadXML(file.string().c_str(), nullptr, error.data(), error.size()));
+  } catch (const detail::MujocoAbort& e) {
+    throw ModelError(file.string() + ": MuJoCo error: " + mujoco_message(e.what()));
+  }
   if (!model)
     throw ModelError(file.string() + ": MuJoCo could not load it: " + mujoco_message(error.data()));
   if (error[0] != '\0')
@@ -197,7 +203,7 @@ void apply_description(RobotModelImpl& impl) {
 
 RobotModel RobotModel::load(const std::filesystem::path& path,
                             const std::filesystem::path& limits_file) {
-  install_mujoco_handlers();
+  detail::install_mujoco_handlers();
   auto impl = std::make_unique<RobotModelImpl>();
   const std::filesystem::path description_file = find_robot_description(path);
   if (!description_file.empty()) {

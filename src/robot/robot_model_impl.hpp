@@ -76,8 +76,4 @@ class RobotDataImpl {
   Eigen::VectorXd subtree_mass0;  ///< body_subtreemass of every body, before any payload
 };
 
-/// Installs error/warning handlers for MuJoCo when none is installed yet: errors become a
-/// ModelError (MuJoCo's default waits for Enter on stdin), warnings are kept silent.
-void install_mujoco_handlers();
-
 }  // namespace ahqp::robot

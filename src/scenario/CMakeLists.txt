@@ -1,4 +1,3 @@
-find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 if(NOT TARGET ahqp::controller)
@@ -11,4 +10,4 @@ ahqp_add_library(scenario
   PUBLIC_DEPS ahqp::controller ahqp::sim ahqp::analysis ahqp::render
   # ahqp_io (the controller configuration reader) is defined after this folder; CMake resolves
   # the name when it generates the build.
-  PRIVATE_DEPS ahqp_io mujoco::mujoco yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS ahqp_io yaml-cpp nlohmann_json::nlohmann_json)

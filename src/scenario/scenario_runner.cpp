@@ -1,3 +1,4 @@
+#include <ahqp/controller/control_loop.hpp>
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
@@ -6,8 +7,6 @@
 #include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
 #include <ahqp/tasks/target_task.hpp>
-
-#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,8 +30,7 @@ void status_text(const controller::ControllerData& data, std::string& text) {
 class ContactMonitor {
  public:
   ContactMonitor(const sim::MujocoPlant& plant, const std::vector<std::string>& items) {
-    const mjModel* m = plant.mj_model();
-    robot_root_ = m->body_rootid[plant.hand_body()];
+    robot_root_ = plant.root_body(plant.hand_body());
     for (const std::string& item : items) item_bodies_.push_back(plant.body_id(item));
     container_ = plant.find_body("container");
   }
@@ -40,12 +38,11 @@ class ContactMonitor {
   // Largest normal force this tick that an item or the container receives from the robot or
   // from the item the robot holds (`held`, -1 when none).
   double peak(const sim::MujocoPlant& plant, int held) const {
-    const mjModel* m = plant.mj_model();
     double peak = 0.0;
     for (int i = 0; i < plant.num_contacts(); ++i) {
       const sim::ContactInfo c = plant.contact(i);
       const auto pusher = [&](int body) {
-        return m->body_rootid[body] == robot_root_ || (held >= 0 && body == held);
+        return plant.root_body(body) == robot_root_ || (held >= 0 && body == held);
       };
       const auto receiver = [&](int body) {
         if (body == container_) return true;
@@ -75,17 +72,14 @@ struct ContainerGeometry {
 };
 
 ContainerGeometry container_geometry(const sim::MujocoPlant& plant, const std::string& far_wall) {
-  const mjModel* m = plant.mj_model();
-  const mjData* d = plant.mj_data();
-  const int wall = mj_name2id(m, mjOBJ_GEOM, far_wall.c_str());
-  if (wall < 0) throw std::runtime_error("box_filling.far_wall_geom: no geom '" + far_wall + "'");
+  const std::optional<sim::GeomBox> wall = plant.find_geom(far_wall);
+  if (!wall) throw std::runtime_error("box_filling.far_wall_geom: no geom '" + far_wall + "'");
   ContainerGeometry g;
-  g.far_wall_x = d->geom_xpos[3 * wall] - m->geom_size[3 * wall];
-  const int floor = mj_name2id(m, mjOBJ_GEOM, "container_floor");
-  if (floor >= 0) {
-    g.x_min = d->geom_xpos[3 * floor] - m->geom_size[3 * floor];
-    g.y_min = d->geom_xpos[3 * floor + 1] - m->geom_size[3 * floor + 1];
-    g.y_max = d->geom_xpos[3 * floor + 1] + m->geom_size[3 * floor + 1];
+  g.far_wall_x = wall->center.x() - wall->half_size.x();
+  if (const std::optional<sim::GeomBox> floor = plant.find_geom("container_floor")) {
+    g.x_min = floor->center.x() - floor->half_size.x();
+    g.y_min = floor->center.y() - floor->half_size.y();
+    g.y_max = floor->center.y() + floor->half_size.y();
   } else {
     g.x_min = -1e9;
     g.y_min = -1e9;
@@ -109,40 +103,15 @@ robot::Payload payload_of(const sim::MujocoPlant& plant, int object,
 // once; the controller's error meanwhile is small (docs/scenarios.md).
 constexpr double kPayloadRampTime = 0.2;
 
-// The plant's true gravity torque at its current configuration (its own masses, perturbed or
-// not), for the arm's joints: the torque that holds the arm up, which τ deviation is measured
-// from. Its own mjData, so the plant's state is not touched; sized at setup.
-class TrueGravity {
+// The scene's hook into the control loop: `F` runs after each tick, before the plant steps.
+template <class F>
+class CommandHook final : public controller::StepObserver {
  public:
-  TrueGravity(const sim::MujocoPlant& plant, const std::vector<std::string>& joints)
-      : model_(plant.mj_model()), data_(mj_makeData(model_)), bias_(model_->nv) {
-    for (const std::string& name : joints) {
-      const int joint = mj_name2id(model_, mjOBJ_JOINT, name.c_str());
-      if (joint < 0) throw std::runtime_error("plant: no joint '" + name + "'");
-      dofs_.push_back(model_->jnt_dofadr[joint]);
-    }
-  }
-  TrueGravity(const TrueGravity&) = delete;
-  TrueGravity& operator=(const TrueGravity&) = delete;
-  ~TrueGravity() { mj_deleteData(data_); }
-
-  // g(q) of the plant's arm joints into `g` (n entries); allocation-free.
-  void compute(const sim::MujocoPlant& plant, Eigen::VectorXd& g) {
-    mju_copy(data_->qpos, plant.mj_data()->qpos, model_->nq);
-    mju_zero(data_->qvel, model_->nv);
-    mj_kinematics(model_, data_);
-    mj_comPos(model_, data_);
-    mj_comVel(model_, data_);
-    mj_rne(model_, data_, 0, bias_.data());
-    for (std::size_t i = 0; i < dofs_.size(); ++i)
-      g(static_cast<Eigen::Index>(i)) = bias_[dofs_[i]];
-  }
+  explicit CommandHook(F& f) : f_(f) {}
+  void on_command(const controller::StepRecord& record) override { f_(record); }
 
  private:
-  const mjModel* model_;
-  mjData* data_;
-  std::vector<mjtNum> bias_;
-  std::vector<int> dofs_;
+  F& f_;
 };
 
 }  // namespace
@@ -244,9 +213,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const sim::DisturbanceSchedule pushes(scenario.disturbances);
   const int tool = plant.add_point_load(scenario.tool_point);
   // τ deviation (from the true gravity) is a figure of the kinds where a person holds the tool.
-  std::optional<TrueGravity> true_gravity;
-  if (scenario.kind == ScenarioKind::kLift || scenario.kind == ScenarioKind::kReachInterrupted)
-    true_gravity.emplace(plant, model.joint_names());
+  const bool true_gravity = options.record && (scenario.kind == ScenarioKind::kLift ||
+                                               scenario.kind == ScenarioKind::kReachInterrupted);
+  if (true_gravity) plant.enable_true_gravity();
   Eigen::VectorXd g_true = Eigen::VectorXd::Zero(n);
 
   std::vector<int> grasp_ids, grasp_bodies;
@@ -291,7 +260,6 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     row = blank;
   }
   analysis::LimitChecker checker(model.limits(), n);
-  if (!record) true_gravity.reset();
   if (true_gravity) result.tau_dev.reserve(static_cast<std::size_t>(kept_rows));
   if (record) result.tool_position.reserve(static_cast<std::size_t>(kept_rows));
   result.target_events.resize(scenario.target_events.size());
@@ -303,8 +271,6 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<bool> snapshot_done(scenario.snapshots.size(), false);
   int held = -1;
   int switches_seen = 0;
-  robot::RobotState state;
-  state.resize(n);
   // Both logged quaternions start on the hemisphere of the initial tool orientation with w ≥ 0.
   Eigen::Quaterniond q_start(X_Wa0.linear());
   if (q_start.w() < 0.0) q_start.coeffs() = -q_start.coeffs();
@@ -315,66 +281,21 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     SceneState s;
     s.name = name;
     s.t = t;
-    const mjModel* m = plant.mj_model();
-    s.qpos = Eigen::Map<const Eigen::VectorXd>(plant.mj_data()->qpos, m->nq);
+    s.qpos = plant.scene_qpos();
     s.target = target_task.target().translation();
     if (hand && hand->grasping(t)) s.hand = hand->hand_position(t);
     result.scenes.push_back(std::move(s));
   };
 
-  const auto start = std::chrono::steady_clock::now();
-  plant.read_state(state);
-  controller.reset(state.q, state.dq);
-  long progress_step = std::max(1L, ticks / 100);
-  long ticks_run = 0;
+  // The tick's time and index, read by the observer below.
+  double t = 0.0;
+  long k = 0;
   bool ticks_stop = false;
-  for (long k = 0; k < ticks; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    ticks_run = k + 1;
-    // Scene and script events due at t.
-    // A target event due in the free behaviour waits until the controller is constrained again:
-    // the return sets the target to the new equilibrium (x_d), which would overwrite it.
-    while (next_target < scenario.target_events.size() &&
-           scenario.target_events[next_target].t <= t + 0.5 * dt &&
-           controller.data().behaviour != controller::Behaviour::kFree) {
-      target_task.set_target(
-          target_pose(scenario.target_events[next_target], target_task.target()));
-      result.target_events[next_target].t_applied = t;
-      ++next_target;
-    }
-    while (next_grasp < scenario.grasps.size() && scenario.grasps[next_grasp].t <= t + 0.5 * dt) {
-      const GraspEvent& g = scenario.grasps[next_grasp];
-      const int id = grasp_ids[next_grasp];
-      if (g.attach) {
-        plant.attach(id);
-        held = grasp_bodies[next_grasp];
-      } else {
-        plant.release(id);
-        if (held == grasp_bodies[next_grasp]) held = -1;
-      }
-      if (g.payload) {
-        robot::update(model, probe, plant.true_q(), zero);
-        const Eigen::Isometry3d X_WF = robot::frame_pose(model, probe, model.flange_frame());
-        controller.set_payload(
-            g.attach ? payload_of(plant, grasp_bodies[next_grasp], X_WF) : robot::Payload{},
-            kPayloadRampTime);
-      }
-      if (record) scene_state(std::string(g.attach ? "attach_" : "release_") + g.object, t);
-      ++next_grasp;
-    }
-    for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
-      if (!snapshot_done[i] && scenario.snapshots[i].t >= 0.0 &&
-          scenario.snapshots[i].t <= t + 0.5 * dt) {
-        scene_state(scenario.snapshots[i].name, t);
-        snapshot_done[i] = true;
-      }
-    }
-    if (hand && std::abs(t - hand->settings().grasp_time) < 0.5 * dt) scene_state("grasp", t);
-    if (hand && std::abs(t - hand->settings().release_time) < 0.5 * dt) scene_state("release", t);
-
-    plant.read_state(state);
-    controller.tick(state.q, state.dq);
-    const controller::ControllerData& data = controller.data();
+  // The scene's part of a tick, between the controller's tick and the plant's step (the plant is
+  // still where it was measured): the person's and the scripted forces, the log row, the figures.
+  const auto on_command = [&](const controller::StepRecord& record_of_step) {
+    const controller::ControllerData& data = *record_of_step.data;
+    const robot::RobotState& state = *record_of_step.state;
 
     const Eigen::Vector3d p_tool = plant.point_position(tool);
     Eigen::Vector3d f_h = Eigen::Vector3d::Zero();
@@ -422,7 +343,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     const bool kept = record && k % stride == 0;
     if (kept) result.log.samples[static_cast<std::size_t>(k / stride)] = sample;
     if (true_gravity && kept) {
-      true_gravity->compute(plant, g_true);
+      plant.true_gravity(g_true);
       result.tau_dev.push_back((data.tau - g_true).cwiseAbs().maxCoeff());
     }
     if (kept) result.tool_position.push_back(p_tool);
@@ -430,8 +351,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
     const controller::ComplianceSupervisor& supervisor = controller.supervisor();
     while (switches_seen < supervisor.num_events()) {
-      const int kept = std::min(supervisor.num_events(), supervisor.max_events());
-      const int index = kept - (supervisor.num_events() - switches_seen);
+      const int kept_events = std::min(supervisor.num_events(), supervisor.max_events());
+      const int index = kept_events - (supervisor.num_events() - switches_seen);
       if (index >= 0 && record) {
         // On the log's time base (the controller counts time from its first tick at Δt).
         controller::SwitchEvent event = supervisor.event(index);
@@ -446,11 +367,71 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (contacts)
       result.box.peak_contact_force =
           std::max(result.box.peak_contact_force, contacts->peak(plant, held));
+  };
+  CommandHook<decltype(on_command)> observer(on_command);
+  controller::ControlLoop loop(controller, plant, &observer);
 
-    if (plant.write_torque(t, data.tau) != robot::RobotInterfaceStatus::kOk) {
+  const auto start = std::chrono::steady_clock::now();
+  const controller::StepStatus reset = loop.reset();
+  if (reset != controller::StepStatus::kOk) {
+    result.failure = "the plant's first reading: " + std::string(to_string(reset));
+  }
+  long progress_step = std::max(1L, ticks / 100);
+  long ticks_run = 0;
+  for (k = 0; k < ticks && reset == controller::StepStatus::kOk; ++k) {
+    t = static_cast<double>(k) * dt;
+    ticks_run = k + 1;
+    // Scene and script events due at t.
+    // A target event due in the free behaviour waits until the controller is constrained again:
+    // the return sets the target to the new equilibrium (x_d), which would overwrite it.
+    while (next_target < scenario.target_events.size() &&
+           scenario.target_events[next_target].t <= t + 0.5 * dt &&
+           controller.data().behaviour != controller::Behaviour::kFree) {
+      target_task.set_target(
+          target_pose(scenario.target_events[next_target], target_task.target()));
+      result.target_events[next_target].t_applied = t;
+      ++next_target;
+    }
+    while (next_grasp < scenario.grasps.size() && scenario.grasps[next_grasp].t <= t + 0.5 * dt) {
+      const GraspEvent& g = scenario.grasps[next_grasp];
+      const int id = grasp_ids[next_grasp];
+      if (g.attach) {
+        plant.attach(id);
+        held = grasp_bodies[next_grasp];
+      } else {
+        plant.release(id);
+        if (held == grasp_bodies[next_grasp]) held = -1;
+      }
+      if (g.payload) {
+        robot::update(model, probe, plant.true_q(), zero);
+        const Eigen::Isometry3d X_WF = robot::frame_pose(model, probe, model.flange_frame());
+        controller.set_payload(
+            g.attach ? payload_of(plant, grasp_bodies[next_grasp], X_WF) : robot::Payload{},
+            kPayloadRampTime);
+      }
+      if (record) scene_state(std::string(g.attach ? "attach_" : "release_") + g.object, t);
+      ++next_grasp;
+    }
+    for (std::size_t i = 0; i < scenario.snapshots.size(); ++i) {
+      if (!snapshot_done[i] && scenario.snapshots[i].t >= 0.0 &&
+          scenario.snapshots[i].t <= t + 0.5 * dt) {
+        scene_state(scenario.snapshots[i].name, t);
+        snapshot_done[i] = true;
+      }
+    }
+    if (hand && std::abs(t - hand->settings().grasp_time) < 0.5 * dt) scene_state("grasp", t);
+    if (hand && std::abs(t - hand->settings().release_time) < 0.5 * dt) scene_state("release", t);
+
+    const controller::StepStatus status = loop.step();
+    if (status == controller::StepStatus::kWriteFailed) {
       result.failure = "plant fault at t = " + std::to_string(t) +
                        " s: " + std::string(to_string(plant.last_status())) + " " +
                        std::string(plant.last_message());
+      break;
+    }
+    if (!controller::continues(status)) {
+      result.failure = "control loop stopped at t = " + std::to_string(t) +
+                       " s: " + std::string(to_string(status));
       break;
     }
     if (options.progress && ((k + 1) % progress_step == 0 || k + 1 == ticks)) {

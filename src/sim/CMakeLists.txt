@@ -7,7 +7,6 @@ ahqp_add_library(sim
     force_impulse.cpp
     human_hand.cpp
     spring_wall.cpp
-    mujoco_error_handlers.cpp
     model_perturbation.cpp
     mujoco_plant.cpp
   PUBLIC_DEPS ahqp::robot Eigen3::Eigen

@@ -1,8 +1,8 @@
 #include <ahqp/sim/gaz_friction.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
 
+#include "../robot/mujoco_error_handlers.hpp"
 #include "model_perturbation.hpp"
-#include "mujoco_error_handlers.hpp"
 
 #include <mujoco/mujoco.h>
 
@@ -52,6 +52,8 @@ struct MujocoPlant::Impl {
   PlantSettings settings;
   mjModel* m = nullptr;
   mjData* d = nullptr;
+  mjData* gravity_data = nullptr;  // true_gravity()'s own data (enable_true_gravity())
+  std::vector<mjtNum> gravity_bias;
 
   std::vector<std::string> joint_names;
   std::vector<int> qpos_adr, dof_adr, actuator, arm_bodies;
@@ -81,6 +83,7 @@ struct MujocoPlant::Impl {
   bool kinematics_dirty = true;
 
   ~Impl() {
+    if (gravity_data) mj_deleteData(gravity_data);
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
   }
@@ -102,7 +105,7 @@ struct MujocoPlant::Impl {
 };
 
 void MujocoPlant::Impl::load() {
-  detail::install_mujoco_handlers();
+  robot::detail::install_mujoco_handlers();
   const std::string file = settings.scene_file.string();
   if (!std::filesystem::is_regular_file(settings.scene_file)) {
     throw PlantSetupError("scene file '" + file + "': not found or not a file");
@@ -115,7 +118,7 @@ void MujocoPlant::Impl::load() {
     std::strncpy(error, e.what(), sizeof(error) - 1);
     m = nullptr;
   } catch (...) {
-    std::strncpy(error, detail::last_mujoco_message().data(), sizeof(error) - 1);
+    std::strncpy(error, robot::detail::last_mujoco_message().data(), sizeof(error) - 1);
     m = nullptr;
   }
   if (!m) throw PlantSetupError("scene file '" + file + "': " + error);
@@ -396,7 +399,7 @@ PlantError MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   s.rng.seed(s.settings.noise.seed);
   s.corrupt_ticks = 0;
   s.frozen_ticks = 0;
-  detail::clear_mujoco_message();
+  robot::detail::clear_mujoco_message();
   return set_arm_state(q, dq);
 }
 
@@ -462,7 +465,7 @@ std::string_view MujocoPlant::last_warning_name() const {
   return impl_->warning < 0 ? std::string_view("none") : kWarningNames[impl_->warning];
 }
 std::string_view MujocoPlant::last_message() const {
-  return detail::last_mujoco_message();
+  return robot::detail::last_mujoco_message();
 }
 const Eigen::VectorXd& MujocoPlant::true_q() const {
   return impl_->q_true;
@@ -694,6 +697,45 @@ double MujocoPlant::contact_normal_force(int body_a, int body_b, bool whole_subt
     }
   }
   return total;
+}
+
+int MujocoPlant::root_body(int body) const {
+  const Impl& s = *impl_;
+  if (body < 0 || body >= s.m->nbody) return -1;
+  return s.m->body_rootid[body];
+}
+
+std::optional<GeomBox> MujocoPlant::find_geom(std::string_view geom) const {
+  const Impl& s = *impl_;
+  const int id = mj_name2id(s.m, mjOBJ_GEOM, std::string(geom).c_str());
+  if (id < 0) return std::nullopt;
+  GeomBox box;
+  box.center = Eigen::Map<const Eigen::Vector3d>(s.d->geom_xpos + 3 * id);
+  box.half_size = Eigen::Map<const Eigen::Vector3d>(s.m->geom_size + 3 * id);
+  return box;
+}
+
+void MujocoPlant::enable_true_gravity() {
+  Impl& s = *impl_;
+  if (s.gravity_data != nullptr) return;
+  s.gravity_data = mj_makeData(s.m);
+  if (s.gravity_data == nullptr) throw PlantSetupError("true gravity: MuJoCo could not make data");
+  s.gravity_bias.assign(static_cast<std::size_t>(s.m->nv), 0.0);
+}
+
+PlantError MujocoPlant::true_gravity(Eigen::Ref<Eigen::VectorXd> g) const {
+  Impl& s = *impl_;
+  if (s.gravity_data == nullptr || g.size() != s.n) return PlantError::kBadArgument;
+  // At rest (q̇ = 0) the bias forces of the recursive Newton-Euler pass are gravity alone.
+  mjData* data = s.gravity_data;
+  mju_copy(data->qpos, s.d->qpos, s.m->nq);
+  mju_zero(data->qvel, s.m->nv);
+  mj_kinematics(s.m, data);
+  mj_comPos(s.m, data);
+  mj_comVel(s.m, data);
+  mj_rne(s.m, data, 0, s.gravity_bias.data());
+  for (int i = 0; i < s.n; ++i) g(i) = s.gravity_bias[static_cast<std::size_t>(s.dof_adr[i])];
+  return PlantError::kNone;
 }
 
 Eigen::Map<const Eigen::VectorXd> MujocoPlant::scene_qpos() const {

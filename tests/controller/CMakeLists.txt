@@ -26,10 +26,12 @@ target_link_libraries(test_controller_config PRIVATE ahqp::io ahqp::controller G
 target_compile_definitions(test_controller_config PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 gtest_discover_tests(test_controller_config)
 
-# The example program is built with the project and run as a test.
+# The example program is built with the project and run as a test, on both robot folders.
 if(TARGET example_reach_and_yield)
   add_test(NAME example_reach_and_yield
-           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR})
+           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR}/models/panda)
+  add_test(NAME example_reach_and_yield_iiwa14
+           COMMAND example_reach_and_yield ${AHQP_SOURCE_DIR}/models/iiwa14)
 endif()
 
 # The supervisor's defaults against the physics plant.

@@ -200,15 +200,21 @@ TEST(ControlLoop, OneStatusPolicy) {
   EXPECT_EQ(observer.calls, 5);
   EXPECT_TRUE(observer.had_data);
 
+  // A non-finite reading is the controller's to handle (it ticks on it, and its torque is
+  // finite); the step says so.
   robot.state_.dq(2) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(loop.step(), controller::StepStatus::kBadState);
-  EXPECT_EQ(robot.writes, 5);  // nothing written
-  EXPECT_FALSE(observer.had_data);
+  EXPECT_EQ(robot.writes, 6);
+  EXPECT_TRUE(observer.had_data);
+  EXPECT_TRUE(rig.controller->data().tau.allFinite());
   robot.state_.dq(2) = 0.0;
+  ASSERT_EQ(loop.reset(), controller::StepStatus::kOk);  // clears what the reading latched
+  EXPECT_EQ(loop.step(), controller::StepStatus::kOk);   // on reset()'s reading: no new read
+  EXPECT_EQ(robot.writes, 7);
 
   robot.fail_read = true;
   EXPECT_EQ(loop.run(10), controller::StepStatus::kReadFailed);  // stops at the first
-  EXPECT_EQ(observer.calls, 7);
+  EXPECT_EQ(observer.calls, 8);
   robot.fail_read = false;
 
   robot.fail_write = true;
@@ -219,7 +225,7 @@ TEST(ControlLoop, OneStatusPolicy) {
   robot.state_.q(0) = 3.0;
   EXPECT_EQ(loop.step(), controller::StepStatus::kOk);
   EXPECT_EQ(rig.controller->data().status, controller::TickStatus::kBraking);
-  EXPECT_EQ(robot.writes, 7);
+  EXPECT_EQ(robot.writes, 9);
   // A frozen sensor (the same reading while moving, beyond the bridged ticks) latches the safe
   // state; its torque is still written.
   robot.state_.q(0) = rig.model.home()(0);
@@ -234,7 +240,7 @@ TEST(ControlLoop, OneStatusPolicy) {
   EXPECT_EQ(status, controller::StepStatus::kControllerFault);
   EXPECT_GT(steps, bridged);
   EXPECT_LE(steps, bridged + 2);
-  EXPECT_EQ(robot.writes, 7 + steps);
+  EXPECT_EQ(robot.writes, 9 + steps);
 }
 
 }  // namespace

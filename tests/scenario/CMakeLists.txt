@@ -19,6 +19,12 @@ target_link_libraries(test_scenario_run PRIVATE ahqp::scenario nlohmann_json::nl
 target_compile_definitions(test_scenario_run PRIVATE ${_scenario_test_definitions})
 gtest_discover_tests(test_scenario_run PROPERTIES TIMEOUT 300)
 
+# Issue 13.4: no MuJoCo outside robot, sim and render (the scenario layer reaches the simulator
+# through sim::MujocoPlant only). A grep of the sources; it checks on the plant that it can fail.
+add_test(NAME scenario_no_mujoco
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${AHQP_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_mujoco.cmake)
+
 # A test that runs a CMake script against the command line: NAME SCRIPT SCENARIO WORK [-Dvar=...].
 function(ahqp_scenario_script_test name script scenario work)
   add_test(NAME ${name}

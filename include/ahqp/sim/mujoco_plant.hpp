@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +28,13 @@ struct ContactInfo {
   int body2 = -1;                                      ///< body of the second geom
   double normal_force = 0.0;                           ///< N, >= 0 (the constraint's normal force)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< contact point in W
+};
+
+/// A box geom of the scene (e.g. a container's wall): its centre in W and its half sizes (m, along
+/// the geom's own axes; MuJoCo's geom size).
+struct GeomBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
 };
 
 /// A torque-driven MuJoCo plant. Setup (the constructor, add_point_load(), the lookups by name)
@@ -99,6 +107,11 @@ class MujocoPlant final : public robot::RobotInterface {
   /// Id or -1 (never throws).
   int find_body(std::string_view body) const;
   int hand_body() const;
+  /// The body below the world whose subtree holds `body` (MuJoCo's root body: the robot's base
+  /// for every link of the arm); -1 for an id out of range.
+  int root_body(int body) const;
+  /// The geom named `geom` at the current state, or empty when the scene has none.
+  std::optional<GeomBox> find_geom(std::string_view geom) const;
 
   // --- forces at points ---------------------------------------------------------------------
   /// A point fixed on a body, named by a site (its body and position) or by a body (its origin)
@@ -139,6 +152,16 @@ class MujocoPlant final : public robot::RobotInterface {
   /// With `whole_subtrees`, a body matches when it lies in the subtree of a (or b) below the world,
   /// e.g. the robot's base body stands for the whole arm.
   double contact_normal_force(int body_a, int body_b, bool whole_subtrees = false) const;
+
+  // --- the plant's own dynamics ---------------------------------------------------------------
+  /// Prepares true_gravity(). Setup: allocates a MuJoCo data of its own, so that the query never
+  /// touches the plant's state.
+  void enable_true_gravity();
+  /// The plant's true gravity torque g(q) (N·m) at its current configuration, for the n arm
+  /// joints: its own masses (perturbed or not), payload and attached objects — the torque that
+  /// holds the arm up, which a scenario measures the commanded τ against. kBadArgument before
+  /// enable_true_gravity() or when `g` is not of size n. No allocation.
+  PlantError true_gravity(Eigen::Ref<Eigen::VectorXd> g) const;
 
   /// The scene's whole generalised position (MuJoCo qpos: nq entries, free objects included), as
   /// render::SnapshotRenderer::render() takes it. A view into the plant's data: valid until the

@@ -5,8 +5,7 @@
 #include <cstring>
 #include <mutex>
 
-namespace ahqp::sim::detail {
-
+namespace ahqp::robot::detail {
 namespace {
 
 thread_local char message_buffer[512] = "";
@@ -16,6 +15,7 @@ void record(const char* text) {
   message_buffer[sizeof(message_buffer) - 1] = '\0';
 }
 
+// MuJoCo is built with unwind tables on the supported platforms, so the throw crosses it.
 void on_error(const char* text) {
   record(text);
   throw MujocoAbort{};
@@ -27,12 +27,15 @@ void on_warning(const char* text) {
 
 }  // namespace
 
+const char* MujocoAbort::what() const noexcept {
+  return message_buffer;
+}
+
 void install_mujoco_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    // The robot layer installs its own (throwing) handlers when it loads first; keep them.
-    if (mju_user_error == nullptr) mju_user_error = on_error;
-    if (mju_user_warning == nullptr) mju_user_warning = on_warning;
+    mju_user_error = on_error;
+    mju_user_warning = on_warning;
   });
 }
 
@@ -44,4 +47,4 @@ void clear_mujoco_message() {
   message_buffer[0] = '\0';
 }
 
-}  // namespace ahqp::sim::detail
+}  // namespace ahqp::robot::detail
