@@ -53,8 +53,10 @@ constexpr double kTorqueRateLimit = 1000.0;
 constexpr std::array<double, 7> kDqMax{2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61};
 constexpr std::array<double, 7> kDdqMax{15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
 constexpr std::array<double, 7> kDddqMax{7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0};
-// A tolerance on the generator checks for round-off in the client's own limiting.
-constexpr double kLimitTolerance = 1.01;
+// The checks are against the documented limits themselves (Franka's "Limits for Panda",
+// ../shared/reference/panda-parameters.md table 2); libfranka's limitRate keeps its commands
+// kLimitEps = 1e-3 inside them. This factor only absorbs the round-off of finite differences.
+constexpr double kLimitTolerance = 1.0 + 1e-9;
 // The robot's joint impedance before any setJointImpedance (N·m/rad), libfranka's examples' value.
 constexpr std::array<double, 7> kDefaultJointStiffness{3000, 3000, 3000, 2500, 2500, 2000, 2000};
 
@@ -294,6 +296,11 @@ class Simulator {
   bool first_command_seen_ = false;  // of the running motion
   std::array<bool, 41> errors_{};
   std::array<bool, 41> reflex_reason_{};
+  // Which joints / Cartesian components exceeded their collision threshold; they stay set until
+  // an error recovery (libfranka's RobotState::joint_collision, cartesian_collision).
+  std::array<bool, 7> joint_collision_{};
+  std::array<bool, 6> cartesian_collision_{};
+  Vector7 start_excess_ = Vector7::Zero();  // how far each joint was beyond its range at Move
   robot::RobotState measured_;
   Eigen::VectorXd q_hold_;  // idle / after a reflex: the robot holds this position
   Vector7 q_d_ = Vector7::Zero(), dq_d_ = Vector7::Zero(), ddq_d_ = Vector7::Zero();
@@ -534,6 +541,8 @@ void Simulator::handle_message(const std::vector<std::uint8_t>& message) {
         return respond<ri::AutomaticErrorRecovery>(id, S::kCommandNotPossibleRejected);
       if (robot_mode_ == ri::RobotMode::kReflex) {
         errors_.fill(false);
+        joint_collision_.fill(false);
+        cartesian_collision_.fill(false);
         robot_mode_ = ri::RobotMode::kIdle;
         q_hold_ = measured_.q;
         ++report_.recoveries;
@@ -577,6 +586,11 @@ void Simulator::start_move(std::uint32_t id, const ri::Move::Request& r) {
   dq_d_.setZero();
   ddq_d_.setZero();
   tau_J_d_.setZero();  // an external controller starts from zero torque
+  const robot::JointLimits& L = model_.limits();
+  for (int i = 0; i < 7; ++i) {
+    start_excess_(i) =
+        std::max(0.0, std::max(L.q_min(i) - measured_.q(i), measured_.q(i) - L.q_max(i)));
+  }
   missed_in_row_ = 0;
   ++report_.motions;
   respond<ri::Move>(id, S::kMotionStarted);
@@ -639,13 +653,12 @@ void Simulator::send_state(bool corrupt) {
   for (std::size_t i = 0; i < 7; ++i) {
     const double a = std::abs(tau_ext_(static_cast<Eigen::Index>(i)));
     s.joint_contact[i] = a > thresholds_.lower_torque[i] ? 1.0 : 0.0;
-    s.joint_collision[i] = errors_[static_cast<std::size_t>(ri::Error::kJointReflex)] ? 1.0 : 0.0;
+    s.joint_collision[i] = joint_collision_[i] ? 1.0 : 0.0;
   }
   for (std::size_t i = 0; i < 6; ++i) {
     const double a = std::abs(F_ext_(static_cast<Eigen::Index>(i)));
     s.cartesian_contact[i] = a > thresholds_.lower_force[i] ? 1.0 : 0.0;
-    s.cartesian_collision[i] =
-        errors_[static_cast<std::size_t>(ri::Error::kCartesianReflex)] ? 1.0 : 0.0;
+    s.cartesian_collision[i] = cartesian_collision_[i] ? 1.0 : 0.0;
   }
   s.tau_ext_hat_filtered = to_array<7>(tau_ext_);
   s.O_F_ext_hat_K = to_array<6>(F_ext_);
@@ -702,8 +715,8 @@ void Simulator::control_step(const ri::RobotCommand* command) {
       const Vector7 tau_c = Eigen::Map<const Vector7>(command->control.tau_J_d.data());
       if (!tau_c.allFinite()) {
         reflex(ri::Error::kTauJRangeViolation);
-      } else if (((tau_c - tau_J_d_) / kDt).cwiseAbs().maxCoeff() >
-                 kTorqueRateLimit * kLimitTolerance) {
+      } else if ((tau_c - tau_J_d_).cwiseAbs().maxCoeff() >
+                 kTorqueRateLimit * kDt * kLimitTolerance) {
         reflex(ri::Error::kControllerTorqueDiscontinuity);
       } else {
         tau_J_d_ = tau_c;
@@ -726,7 +739,9 @@ void Simulator::control_step(const ri::RobotCommand* command) {
         const robot::JointLimits& L = model_.limits();
         for (int i = 0; i < 7 && robot_mode_ == ri::RobotMode::kMove; ++i) {
           const auto k = static_cast<std::size_t>(i);
-          if (q_c(i) < L.q_min(i) || q_c(i) > L.q_max(i)) {
+          const double excess = std::max(L.q_min(i) - q_c(i), q_c(i) - L.q_max(i));
+          if (excess > 0.0 && excess > start_excess_(i) + (start_excess_(i) > 0.0 ? 1e-3 : 0.0)) {
+            // Outside the range (a motion that starts outside may stay or go back in).
             reflex(ri::Error::kJointMotionGeneratorPositionLimitsViolation);
           } else if (std::abs(dq_c(i)) > kDqMax[k] * kLimitTolerance) {
             reflex(ri::Error::kJointMotionGeneratorVelocityLimitsViolation);
@@ -813,17 +828,32 @@ void Simulator::check_reflexes() {
   const robot::JointLimits& L = model_.limits();
   for (int i = 0; i < 7; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (measured_.q(i) < L.q_min(i) || measured_.q(i) > L.q_max(i)) {
+    // Beyond the range; a joint that starts a motion beyond it (after a recovery) may move back
+    // in, and trips only when it goes 1 mrad further out than it started.
+    const double excess = std::max(L.q_min(i) - measured_.q(i), measured_.q(i) - L.q_max(i));
+    if (excess > 0.0 && excess > start_excess_(i) + (start_excess_(i) > 0.0 ? 1e-3 : 0.0)) {
       return reflex(ri::Error::kJointPositionLimitsViolation);
     }
     if (std::abs(measured_.dq(i)) > kDqMax[k]) return reflex(ri::Error::kJointVelocityViolation);
-    if (std::abs(tau_ext_(i)) > thresholds_.upper_torque[k]) return reflex(ri::Error::kJointReflex);
+  }
+  bool joint = false, cartesian = false;
+  for (std::size_t i = 0; i < 7; ++i) {
+    if (std::abs(tau_ext_(static_cast<Eigen::Index>(i))) > thresholds_.upper_torque[i]) {
+      joint_collision_[i] = joint = true;
+    }
   }
   for (std::size_t i = 0; i < 6; ++i) {
     if (std::abs(F_ext_(static_cast<Eigen::Index>(i))) > thresholds_.upper_force[i]) {
-      return reflex(ri::Error::kCartesianReflex);
+      cartesian_collision_[i] = cartesian = true;
     }
   }
+  if (joint && cartesian) {
+    // Both at once: the robot reports both errors.
+    const auto c = static_cast<std::size_t>(ri::Error::kCartesianReflex);
+    errors_[c] = reflex_reason_[c] = true;
+  }
+  if (joint) return reflex(ri::Error::kJointReflex);
+  if (cartesian) return reflex(ri::Error::kCartesianReflex);
 }
 
 FciSimReport Simulator::serve() {

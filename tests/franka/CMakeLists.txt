@@ -17,6 +17,9 @@ target_compile_definitions(test_franka_callback PRIVATE AHQP_SOURCE_DIR="${AHQP_
 gtest_discover_tests(test_franka_callback PROPERTIES LABELS franka)
 
 add_library(ahqp_franka_realtime_shim SHARED realtime_shim.cpp)
+# A libfranka client that provokes one reflex on purpose and recovers (the reflex CTests below).
+add_executable(ahqp_franka_reflex_client reflex_client.cpp)
+target_link_libraries(ahqp_franka_reflex_client PRIVATE Franka::Franka)
 set(_driver "${CMAKE_CURRENT_SOURCE_DIR}/run_against_sim.py")
 set(_quiet "${CMAKE_CURRENT_SOURCE_DIR}/quiet.yaml")
 set(_out "${CMAKE_CURRENT_BINARY_DIR}/out")
@@ -226,3 +229,55 @@ if(AHQP_LIBFRANKA_EXAMPLES_DIR)
                 --q-end "0.2,-0.5,0.1,-2.2,0.1,1.8,0.6"
     CLIENT ${_examples}/joint_point_to_point_motion {host} 0.2 -0.5 0.1 -2.2 0.1 1.8 0.6 0.3)
 endif()
+
+# The robot's reflexes, each provoked by ahqp_franka_reflex_client: libfranka's ControlException
+# names the reflex, the state's errors carry it, automaticErrorRecovery() clears them and the
+# robot takes a motion again. Thresholds: Franka's "Limits for Panda" (docs/franka.md).
+set(_reflex $<TARGET_FILE:ahqp_franka_reflex_client> {host})
+set(_recovered --expect "after automaticErrorRecovery: robot_mode .Idle., current_errors \\[\\]"
+               --expect "motion after recovery finished" --metric "automatic_error_recoveries=eq:1")
+# A 1.5 N·m step in one tick (1500 N·m/s) without libfranka's rate limiter.
+ahqp_franka_sim_test(franka_reflex_torque_discontinuity SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "ControlException after 0\\.1[0-9]* s: .*motion aborted by reflex! \\[\"controller_torque_discontinuity\"\\]"
+              --expect "after the motion: robot_mode .Reflex., current_errors \\[\"controller_torque_discontinuity\"\\]"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} torque-step 1.5)
+# Just above the documented 1000 N·m/s (1.0005 N·m in 1 ms) trips it too; libfranka's limitRate
+# keeps 1e-3 below it (kMaxTorqueRate = 1000 - kLimitEps).
+ahqp_franka_sim_test(franka_reflex_torque_discontinuity_at_the_limit SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "motion aborted by reflex! \\[\"controller_torque_discontinuity\"\\]"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} torque-step 1.0005)
+# A spring pulling joint 7 slowly past q_max = 2.8973 rad.
+ahqp_franka_sim_test(franka_reflex_joint_position_limit SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "motion aborted by reflex! \\[\"joint_position_limits_violation\"\\]"
+              --expect "last logged state: .* q7 2\\.89[0-9]*"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} position-limit)
+# 4 N·m on joint 7: past dq_max = 2.61 rad/s after about 0.1 s.
+ahqp_franka_sim_test(franka_reflex_joint_velocity_limit SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "motion aborted by reflex! \\[\"joint_velocity_violation\"\\]"
+              --expect "last logged state: .* dq7 2\\.6[0-9]*"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} velocity-limit)
+# The disturbance scenario's first push (30 N along x at 1 s): above a 20 N force threshold the
+# Cartesian reflex; with the force thresholds out of the way, above 5 N·m joint thresholds the
+# joint reflex (measured: joint 6's external torque passes 5 N·m first). The collision flags
+# name the component or the joints that tripped, and the recovery clears them.
+set(_disturbance "${AHQP_SOURCE_DIR}/scenarios/disturbance.yaml")
+ahqp_franka_sim_test(franka_reflex_cartesian_collision SCENARIO ${_disturbance}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "ControlException after 1\\.0[0-9]* s: .*\\[\"cartesian_reflex\"\\]"
+              --expect "after the motion: .*cartesian_collision \\[1,0,0,0,0,0\\]"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} hold 20 100)
+ahqp_franka_sim_test(franka_reflex_joint_collision SCENARIO ${_disturbance}
+  DRIVER_ARGS --sim-arg=--lockstep
+              --expect "ControlException after 1\\.0[0-9]* s: .*\\[\"joint_reflex\"\\]"
+              --expect "after the motion: .*joint_collision .[01,]*1"
+              ${_recovered} --metric "reflexes=eq:1"
+  CLIENT ${_reflex} hold 1000 5)
