@@ -270,7 +270,12 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
   if (root["gains"]) {
     const YAML::Node gains = root["gains"];
     r.require_map(gains, "gains");
-    r.check_keys(gains, "gains", {"K_qp", "K_qd", "cartesian_stiffness"});
+    r.check_keys(gains, "gains",
+                 {"K_qp", "K_qd", "cartesian_stiffness", "damping_ratio", "fit_poses"});
+    if (!gains["cartesian_stiffness"] && (gains["damping_ratio"] || gains["fit_poses"])) {
+      r.fail(gains[gains["damping_ratio"] ? "damping_ratio" : "fit_poses"], "gains",
+             "damping_ratio and fit_poses go with cartesian_stiffness");
+    }
     if (gains["K_qp"] && gains["cartesian_stiffness"]) {
       r.fail(gains["cartesian_stiffness"], "gains.cartesian_stiffness",
              "expected either K_qp or cartesian_stiffness, not both");
@@ -279,19 +284,50 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
       settings.K_qp = r.vector(gains["K_qp"], "gains.K_qp", n, 0.0, bounds::kJointStiffnessMax);
     }
     if (gains["cartesian_stiffness"]) {
-      // The diagonal joint stiffness that best realises this Cartesian stiffness at the home pose.
+      // The diagonal joint stiffness that best realises this Cartesian stiffness (6 numbers: the
+      // pose; 3: the position only).
       const YAML::Node stiffness = gains["cartesian_stiffness"];
-      const Eigen::VectorXd k = r.vector(stiffness, "gains.cartesian_stiffness", 6);
-      for (int i = 0; i < 6; ++i) {
+      const Eigen::VectorXd k = r.vector(stiffness, "gains.cartesian_stiffness", -1);
+      if (k.size() != 3 && k.size() != 6) {
+        r.fail(stiffness, "gains.cartesian_stiffness",
+               "expected 6 numbers (N/m x3, N·m/rad x3) or 3 (N/m, the position only)");
+      }
+      for (int i = 0; i < static_cast<int>(k.size()); ++i) {
         const int part = i < 3 ? 0 : 1;
         r.number(stiffness[i], "gains.cartesian_stiffness[" + std::to_string(i) + "]",
                  bounds::kCartesianStiffnessMin[part], bounds::kCartesianStiffnessMax[part]);
       }
-      robot::RobotData data(model);
-      robot::update(model, data, model.home(), Eigen::VectorXd::Zero(n));
-      Eigen::MatrixXd J(6, n);
-      robot::frame_jacobian(model, data, model.tool_frame(), J);
-      settings.K_qp = controller::fit_joint_stiffness(J, k.asDiagonal().toDenseMatrix()).K_qp;
+      // Fitted at the home pose or along fit_poses, inside the configuration's gain bounds; the
+      // joints K_x leaves free keep the robot folder's stiffness.
+      std::vector<Eigen::VectorXd> poses;
+      if (gains["fit_poses"]) {
+        const YAML::Node list = gains["fit_poses"];
+        if (!list.IsSequence() || list.size() == 0) {
+          r.fail(list, "gains.fit_poses", "expected a list of joint configurations");
+        }
+        for (std::size_t p = 0; p < list.size(); ++p) {
+          const std::string field = "gains.fit_poses[" + std::to_string(p) + "]";
+          poses.push_back(r.vector(list[p], field, n, model.limits().q_min.minCoeff(),
+                                   model.limits().q_max.maxCoeff()));
+        }
+      } else {
+        poses.push_back(model.home());
+      }
+      controller::JointStiffnessFitSettings fit_settings;
+      fit_settings.K_max = Eigen::VectorXd::Constant(n, bounds::kJointStiffnessMax);
+      fit_settings.D_max = Eigen::VectorXd::Constant(n, bounds::kJointDampingMax);
+      if (model.description().stiffness.size() == n) {
+        fit_settings.K_default = model.description().stiffness;
+      }
+      fit_settings.damping_ratio =
+          gains["damping_ratio"]
+              ? r.number(gains["damping_ratio"], "gains.damping_ratio", 0.05, 5.0)
+              : 0.0;
+      const controller::JointStiffnessFit fit =
+          controller::fit_joint_gains(model, poses, k.asDiagonal().toDenseMatrix(), fit_settings);
+      if (!fit.ok) r.fail(stiffness, "gains.cartesian_stiffness", fit.message);
+      settings.K_qp = fit.K_qp;
+      if (fit.K_qd.size() == n && !gains["K_qd"]) settings.K_qd = fit.K_qd;
     }
     if (gains["K_qd"]) {
       settings.K_qd = r.vector(gains["K_qd"], "gains.K_qd", n, 0.0, bounds::kJointDampingMax);

@@ -43,24 +43,45 @@ TEST(ControllerConfig, ShippedExampleBuildsTheDefaultStackAndRuns) {
   EXPECT_LT((controller.data().X_Wd.translation() - Eigen::Vector3d(0.7, 0.0, 0.4)).norm(), 1e-3);
 }
 
-TEST(ControllerConfig, CartesianStiffnessGivesTheFittedJointStiffness) {
-  // A diagonal K_x; the loaded K_qp must be the fit of controller::fit_joint_stiffness at home.
+TEST(ControllerConfig, CartesianStiffnessGivesTheFittedJointGains) {
+  // A position stiffness (3 numbers), fitted along two poses with a damping ratio: the loaded
+  // K_qp and K_qd are controller::fit_joint_gains' with the configuration's bounds and the
+  // folder's stiffness for the joints the position leaves free.
   const ControllerConfig config = parse_controller_config(
-      "gains:\n  cartesian_stiffness: [2000, 2000, 2000, 150, 150, 150]\n", "s.yaml", panda());
-  robot::RobotData data(panda());
-  robot::update(panda(), data, panda().home(), Eigen::VectorXd::Zero(7));
-  Eigen::MatrixXd J(6, 7);
-  robot::frame_jacobian(panda(), data, panda().tool_frame(), J);
-  Eigen::VectorXd k(6);
-  k << 2000, 2000, 2000, 150, 150, 150;
+      "gains:\n  cartesian_stiffness: [800, 800, 800]\n  damping_ratio: 0.8\n"
+      "  fit_poses: [[0, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398],\n"
+      "              [0.1, -0.685398, 0.1, -2.256194, 0.1, 1.670796, 0.885398]]\n",
+      "s.yaml", panda());
+  controller::JointStiffnessFitSettings settings;
+  settings.K_default = panda().description().stiffness;
+  settings.damping_ratio = 0.8;
+  Eigen::VectorXd k(3);
+  k << 800, 800, 800;
+  Eigen::VectorXd p1(7), p2(7);
+  p1 << 0, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398;
+  p2 << 0.1, -0.685398, 0.1, -2.256194, 0.1, 1.670796, 0.885398;
   const controller::JointStiffnessFit fit =
-      controller::fit_joint_stiffness(J, k.asDiagonal().toDenseMatrix());
+      controller::fit_joint_gains(panda(), {p1, p2}, k.asDiagonal().toDenseMatrix(), settings);
+  ASSERT_TRUE(fit.ok) << fit.message;
   EXPECT_LT((config.settings.K_qp - fit.K_qp).norm(), 1e-9 * fit.K_qp.norm());
+  EXPECT_LT((config.settings.K_qd - fit.K_qd).norm(), 1e-9 * fit.K_qd.norm());
   EXPECT_TRUE((config.settings.K_qp.array() > 0.0).all());
+  EXPECT_TRUE((config.settings.K_qp.array() <= io::bounds::kJointStiffnessMax).all());
   EXPECT_NE(
       error_of("gains: {K_qp: [1, 1, 1, 1, 1, 1, 1], cartesian_stiffness: [1, 1, 1, 1, 1, 1]}\n")
           .find("not both"),
       std::string::npos);
+  // The 2000 N/m, 150 N·m/rad at home: no diagonal K_qp <= 3000 realises it; the error
+  // names the field, the residual and the joints on the bound (main returned 1e5 on joints 1, 4).
+  const std::string refused =
+      error_of("gains:\n  cartesian_stiffness: [2000, 2000, 2000, 150, 150, 150]\n");
+  EXPECT_NE(refused.find("gains.cartesian_stiffness"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("relative residual"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("upper bound K_max: 1, 4"), std::string::npos) << refused;
+  EXPECT_NE(error_of("gains:\n  cartesian_stiffness: [800, 800]\n").find("3 (N/m"),
+            std::string::npos);
+  EXPECT_NE(error_of("gains:\n  damping_ratio: 1\n").find("go with cartesian_stiffness"),
+            std::string::npos);
 }
 
 TEST(ControllerConfig, NoTasksGivesTheDefaultStack) {
