@@ -39,7 +39,9 @@ void report(benchmark::State& state, const std::string& prefix, std::vector<doub
 void BM_TorqueCallbackWorstCase(benchmark::State& bench_state) {
   constexpr long kTicks = 100000;
   for (auto _ : bench_state) {
-    ahqp::franka::testing_support::Rig rig(static_cast<double>(kTicks) * 1e-3 + 1.0);
+    // With libfranka's default 100 Hz low-pass, as `ahqp run --robot` runs by default.
+    ahqp::franka::testing_support::Rig rig(static_cast<double>(kTicks) * 1e-3 + 1.0,
+                                           ahqp::franka::kDefaultTorqueCutoffHz);
     ahqp::sim::HumanHand hand(*rig.scenario.human);
     const int tool = rig.plant->add_point_load(rig.scenario.tool_point);
     std::vector<double> us(static_cast<std::size_t>(kTicks)), cpu(us.size());

@@ -261,13 +261,14 @@ ahqp_franka_sim_test(franka_reflex_joint_position_limit SCENARIO ${_quiet}
 ahqp_franka_sim_test(franka_reflex_joint_velocity_limit SCENARIO ${_quiet}
   DRIVER_ARGS --sim-arg=--lockstep
               --expect "motion aborted by reflex! \\[\"joint_velocity_violation\"\\]"
-              --expect "last logged state: .* dq7 2\\.6[0-9]*"
+              --expect "last logged state: .* dq7 2\\.6[1-4]"
               ${_recovered} --metric "reflexes=eq:1"
   CLIENT ${_reflex} velocity-limit)
 # The disturbance scenario's first push (30 N along x at 1 s): above a 20 N force threshold the
 # Cartesian reflex; with the force thresholds out of the way, above 5 N·m joint thresholds the
 # joint reflex (measured: joint 6's external torque passes 5 N·m first). The collision flags
-# name the component or the joints that tripped, and the recovery clears them.
+# name the component or the joints that tripped (not joint 7: the push acts at a point on its
+# axis), and the recovery clears them.
 set(_disturbance "${AHQP_SOURCE_DIR}/scenarios/disturbance.yaml")
 ahqp_franka_sim_test(franka_reflex_cartesian_collision SCENARIO ${_disturbance}
   DRIVER_ARGS --sim-arg=--lockstep
@@ -278,6 +279,6 @@ ahqp_franka_sim_test(franka_reflex_cartesian_collision SCENARIO ${_disturbance}
 ahqp_franka_sim_test(franka_reflex_joint_collision SCENARIO ${_disturbance}
   DRIVER_ARGS --sim-arg=--lockstep
               --expect "ControlException after 1\\.0[0-9]* s: .*\\[\"joint_reflex\"\\]"
-              --expect "after the motion: .*joint_collision .[01,]*1"
+              --expect "after the motion: .*joint_collision .[01,]*1[01,]*,0[^,]"
               ${_recovered} --metric "reflexes=eq:1"
   CLIENT ${_reflex} hold 1000 5)
