@@ -282,3 +282,15 @@ ahqp_franka_sim_test(franka_reflex_joint_collision SCENARIO ${_disturbance}
               --expect "after the motion: .*joint_collision .[01,]*1[01,]*,0[^,]"
               ${_recovered} --metric "reflexes=eq:1"
   CLIENT ${_reflex} hold 1000 5)
+# setLoad is applied to the robot's gravity term: announcing 0.3 kg (0.1 m along the flange's z)
+# that the arm does not carry makes the robot add its weight, so the free arm (zero torque) rises
+# (measured 38.6 mm in 0.3 s); with 0 kg it stays (measured 0 mm).
+ahqp_franka_sim_test(franka_sim_setload_adds_gravity SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep --expect "m_load 0\\.3, F_x_Cload z 0\\.1"
+              --expect "tool z moved [1-9][0-9]\\.[0-9]* mm" --metric "reflexes=eq:0"
+              --metric "loads=eq:1" --metric "loads.0.mass=eq:0.3"
+  CLIENT ${_reflex} load 0.3)
+ahqp_franka_sim_test(franka_sim_setload_zero_stays SCENARIO ${_quiet}
+  DRIVER_ARGS --sim-arg=--lockstep --expect "tool z moved -?0(\\.0[0-9]*)?(e-[0-9]+)? mm"
+              --metric "reflexes=eq:0"
+  CLIENT ${_reflex} load 0)

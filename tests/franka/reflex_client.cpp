@@ -9,6 +9,8 @@
 //                      rate limiter (STEP / 1 ms against the robot's 1000 N·m/s)
 //   position-limit     a soft joint-space spring pulls joint 7 beyond its upper limit (2.8973 rad)
 //   velocity-limit     4 N·m accelerates joint 7 past its velocity limit (2.61 rad/s)
+//   load MASS          setLoad(MASS, 0.1 m along z) and 0.3 s of zero torque: prints the tool's
+//                      rise (the robot adds the announced load's gravity); exit 0, no recovery
 //   hold FORCE TORQUE  zero torque (gravity is the robot's) with the upper collision thresholds
 //                      FORCE (N, N·m) and TORQUE (N·m), for a scenario's push to trip
 // Exit status: 0 when the reflex came, was reported and the robot recovered; 1 otherwise.
@@ -97,6 +99,23 @@ int main(int argc, char** argv) {
           if (time >= 5.0) return franka::MotionFinished(franka::Torques(tau));
           return tau;
         });
+      } else if (mode == "load") {
+        // setLoad(VALUE kg, 0.1 m along the flange's z) on an arm that carries nothing: the robot
+        // adds the gravity of a load that is not there, so the free arm (zero torque) rises.
+        robot.setLoad(value, {0.0, 0.0, 0.1}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+        const franka::RobotState s0 = robot.readOnce();
+        std::cout << "m_load " << s0.m_load << ", F_x_Cload z " << s0.F_x_Cload[2] << std::endl;
+        robot.control([&](const franka::RobotState& s, franka::Duration period) -> franka::Torques {
+          time += period.toSec();
+          const Array7 tau{};
+          if (time >= 0.3) {
+            std::cout << "tool z moved " << 1e3 * (s.O_T_EE[14] - s0.O_T_EE[14]) << " mm in "
+                      << time << " s" << std::endl;
+            return franka::MotionFinished(franka::Torques(tau));
+          }
+          return tau;
+        });
+        return 0;
       } else if (mode == "hold") {
         robot.control([&](const franka::RobotState&, franka::Duration period) -> franka::Torques {
           time += period.toSec();
