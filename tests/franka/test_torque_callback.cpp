@@ -197,8 +197,14 @@ TEST(TorqueCallback, PayloadGraspEndsTheMotionAndResumesWithTheLoad) {
     rig.measure();
     rig.state.time = ::franka::Duration(static_cast<std::uint64_t>(time_ms));
     const bool first_of_motion = call == 0 || resumed;
+    const auto before = allocation_counts();
+    Eigen::internal::set_is_malloc_allowed(false);
     const ::franka::Torques out =
         (*rig.callback)(rig.state, ::franka::Duration(first_of_motion ? 0 : 1));
+    Eigen::internal::set_is_malloc_allowed(true);
+    const auto used = allocation_counts() - before;
+    // No call allocates: the grasp's pause and the resumed call that fills the gap's rows too.
+    EXPECT_EQ(used.cpp + used.c, 0) << "call " << call;
     resumed = false;
     ASSERT_TRUE(finite(out.tau_J));
     if (time_ms - 100 == 50) {
