@@ -59,7 +59,9 @@ void HlspWorkspace::prepare_level(int k) {
   x_start_ = x_;
   x_scale_ = std::max(1.0, x_.lpNorm<Eigen::Infinity>());
   factor_valid_ = false;
-  hard_valid_ = false;
+  // The hard factorisation the closed level kept (its rotated basis is this level's basis).
+  hard_valid_ = kept_hard_;
+  kept_hard_ = false;
 }
 
 void HlspWorkspace::set_hard_active(const int* ids, const signed char* sides, int count) {
@@ -91,16 +93,21 @@ bool HlspWorkspace::try_warm_jump(int k) {
     saved_sides_[j] = side[active[j]];
     side[active[j]] = 0;
   }
-  int count = 0;
-  for (int j = 0, nh = num_hard_; j < nh; ++j) {
-    const int id = hard[j];
-    const signed char s = warm[id];
-    if (s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id])) {
-      active[count++] = id;
-      side[id] = s;
+  if (hard_valid_ && update_kept_hard(warm)) {
+    used_kept_ = true;
+  } else {
+    hard_valid_ = false;
+    int count = 0;
+    for (int j = 0, nh = num_hard_; j < nh; ++j) {
+      const int id = hard[j];
+      const signed char s = warm[id];
+      if (s != 0 && std::isfinite(s > 0 ? upper[id] : lower[id])) {
+        active[count++] = id;
+        side[id] = s;
+      }
     }
+    num_active_hard_ = count;
   }
-  num_active_hard_ = count;
   for (int j = 0, ns = num_soft_; j < ns; ++j) {
     const int id = soft[j];
     if (equal[id] != 0) continue;
@@ -113,7 +120,6 @@ bool HlspWorkspace::try_warm_jump(int k) {
   // The rows join the factorisation in place (one reflector each, one least-squares QR a
   // round) instead of a refactorisation of the whole working set.
   factor_valid_ = false;
-  hard_valid_ = false;
   factorize();
   for (int attempt = 0; attempt < kWarmRepairs; ++attempt) {
     compute_step();
@@ -238,6 +244,7 @@ bool HlspWorkspace::solve_level(int k) {
   // After a successful jump x is the minimiser of the factorised working set already: go
   // straight to the multipliers unless a soft row had to join the set.
   const bool warm = settings_->warm_start && warm_valid_[k] != 0;
+  if (!warm) hard_valid_ = false;  // a kept factorisation serves the warm start only
   bool at_minimiser = warm && try_warm_jump(k);
   activate_violated_soft();
   at_minimiser = at_minimiser && factor_valid_;
@@ -421,6 +428,8 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
   const HlspLevel& lv = problem_->level(k);
   signed char* warm = &warm_side_[static_cast<std::size_t>(k) * total_rows_];
   const signed char* side = side_.data();
+  // The factorisation holds exactly the hard working set (the level's own rows join below).
+  const bool hard_factorised = hard_valid_ && num_active_hard_ == num_hard_rank_;
   const int* hard = hard_ids_.data();
   const int* soft = soft_ids_.data();
   for (int j = 0, nh = num_hard_; j < nh; ++j) warm[hard[j]] = side[hard[j]];
@@ -442,7 +451,7 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
     }
   }
   const int before = free_;
-  fix_rows_in_basis(count);
+  fix_rows_in_basis(count, hard_factorised);
   report.rank = before - free_;
   // The level's rows left unfixed are hard rows of every level below.
   for (int j = 0; j < num_soft_; ++j) {

@@ -13,6 +13,29 @@ namespace ahqp::solver {
 namespace {
 // Least-squares triangles with a larger diagonal ratio get one step of iterative refinement.
 constexpr double kRefineCondition = 1e4;
+// A level that fixes at most this many rows keeps the hard factorisation for the next level.
+constexpr int kKeepRows = 4;
+
+// The rotation [u v] ← [u v]·[[c, −s], [s, c]] on two columns of n entries.
+inline void rotate_columns(double* u, double* v, int n, double c, double s) {
+  for (int l = 0; l < n; ++l) {
+    const double x = u[l];
+    const double y = v[l];
+    u[l] = c * x + s * y;
+    v[l] = -s * x + c * y;
+  }
+}
+
+// The same rotation on the coordinates (rows a and a + 1) of `count` columns of a matrix.
+inline void rotate_coordinates(double* m, long ld, int count, int a, double c, double s) {
+  for (int j = 0; j < count; ++j) {
+    double* col = m + j * ld;
+    const double x = col[a];
+    const double y = col[a + 1];
+    col[a] = c * x + s * y;
+    col[a + 1] = -s * x + c * y;
+  }
+}
 }  // namespace
 
 // Factorises the working set: hard rows (QR of their projection on the free basis) and the
@@ -358,9 +381,15 @@ void HlspWorkspace::compute_step() {
   detail::gemv_add(n, free_cols, 1.0, rotated_.data() + h * ldr, ldr, z_.data(), p_.data());
 }
 
-void HlspWorkspace::fix_rows_in_basis(int count) {
+void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   const int d = free_;
-  if (count == 0 || d == 0) return;
+  if (d == 0) return;
+  const bool keep = hard_factorised && settings_->keep_factorisation && num_hard_rank_ > 0 &&
+                    count <= kKeepRows && level_ + 1 < problem_->num_levels();
+  if (count == 0) {
+    if (keep) fix_rows_keeping_hard(0);
+    return;
+  }
   // Any orthonormal basis of the free directions will do. The rotated basis of the level's last
   // factorisation is one, and the least-squares matrix already holds the equality rows in its
   // free columns: only the h hard columns are left to project.
@@ -385,6 +414,10 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
       fix_weight_(c) = 1.0 / row_norm_(id);
     }
   }
+  // When the level fixes few rows, they are fixed in the rotated basis itself and the hard rows'
+  // factorisation survives; otherwise (or when a fixed row lies in the hard rows' span) the
+  // pivoted QR below goes on from the same coordinates, which the attempt turned with the basis.
+  if (keep && rotated && fix_rows_keeping_hard(count)) return;
   const int rank =
       detail::pivoted_qr(fix_qr_.topLeftCorner(d, count), fix_tau_.data(), fix_perm_.data(),
                          fix_weight_.data(), settings_->rank_tolerance, work_.data());
@@ -395,6 +428,161 @@ void HlspWorkspace::fix_rows_in_basis(int count) {
   if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
   detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
   for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The hard factorisation kept across a level transition (docs/solver.md, "Kept factorisation").
+// The rotated basis Y = [hard columns | free columns] of the closed level, with the h active hard
+// rows lower triangular on the hard columns, becomes the next level's basis: each fixed direction
+// f (the fixed row of largest remaining norm) is first reflected within the free columns onto the
+// first of them, then carried by h Givens rotations across the hard columns to the front, which
+// moves every hard row one column to the right and leaves it lower triangular there. The
+// directions in front are then dropped: what remains is a basis of the set the level leaves, with
+// the hard rows factorised in it. O(n·(d + h)) per fixed direction instead of O(h·n·d) for the
+// next level's factorisation.
+
+// Fixes the `count` rows whose coordinates on the rotated basis are in fix_qr_. False when a
+// fixed row has no room left in the free columns: the rotated basis and the coordinates were then
+// turned alike, and the caller's pivoted QR goes on from them.
+bool HlspWorkspace::fix_rows_keeping_hard(int count) {
+  const int n = num_variables_;
+  const int d = free_;
+  const int h = num_hard_rank_;
+  const long ldr = rotated_.outerStride();
+  const long ldh = hard_qr_.outerStride();
+  const long ldc = fix_qr_.outerStride();
+  double* C = fix_qr_.data();
+  double* H = hard_qr_.data();
+  double* Y = rotated_.data();
+  double* work = work_.data();
+  // Below its diagonal a column of hard_qr_ holds reflector data: clear it, so that every column
+  // is the hard row's coordinates on all d columns of Y.
+  for (int j = 0; j < h; ++j) {
+    for (int i = j + 1; i < d; ++i) H[i + j * ldh] = 0.0;
+  }
+  int* used = fix_perm_.data();
+  for (int c = 0; c < count; ++c) used[c] = 0;
+  const double tolerance2 = settings_->rank_tolerance * settings_->rank_tolerance;
+  int t = 0;  // directions fixed so far: columns [0, t) of Y
+  for (;;) {
+    int best = -1;
+    double best_norm = tolerance2;
+    for (int c = 0; c < count; ++c) {
+      if (used[c] != 0) continue;
+      const double* col = C + c * ldc;
+      const double weighted =
+          detail::dot(col + t, col + t, d - t) * fix_weight_(c) * fix_weight_(c);
+      if (weighted > best_norm) {
+        best_norm = weighted;
+        best = c;
+      }
+    }
+    if (best < 0) break;
+    const int first_free = t + h;
+    if (first_free >= d) return false;  // f lies in the hard rows' span: no room to carry it
+    double* f = C + best * ldc;
+    // The free part of f onto the first free column.
+    const int free_len = d - first_free;
+    double tau = 0.0;
+    const double beta = detail::make_reflector(f + first_free, free_len, tau);
+    if (tau != 0.0) {
+      detail::reflect_right(Y + first_free * ldr, ldr, n, free_len, f + first_free + 1, tau, work);
+      for (int c = 0; c < count; ++c) {
+        if (c != best && used[c] == 0)
+          detail::reflect(f + first_free + 1, tau, C + c * ldc + first_free, free_len);
+      }
+    }
+    f[first_free] = beta;
+    for (int i = first_free + 1; i < d; ++i) f[i] = 0.0;
+    // Carry it to column t: rotations of the column pairs (a, a + 1), a = t + h − 1 … t.
+    for (int a = first_free - 1; a >= t; --a) {
+      const double r = std::hypot(f[a], f[a + 1]);
+      if (r == 0.0) continue;
+      const double cs = f[a] / r;
+      const double sn = f[a + 1] / r;
+      rotate_columns(Y + a * ldr, Y + (a + 1) * ldr, n, cs, sn);
+      rotate_coordinates(C, ldc, count, a, cs, sn);
+      rotate_coordinates(H, ldh, h, a, cs, sn);
+      f[a + 1] = 0.0;
+    }
+    used[best] = 1;
+    ++t;
+  }
+  // Hard row j now lies on columns [0, t + j]; with its entry there below the dependence
+  // threshold it depends on the fixed rows and the rows before it: the factorisation is dropped
+  // (the next level factorises its working set in the new basis).
+  bool independent = true;
+  const double dependence = std::max(settings_->rank_tolerance, kHardDependence);
+  for (int j = 0; j < h && independent; ++j) {
+    independent = std::abs(H[t + j + j * ldh]) > dependence * row_norm_(active_hard_[j]);
+  }
+  free_ = d - t;
+  if (t > 0) {
+    for (int j = 0; j < free_; ++j) rotated_.col(j) = rotated_.col(j + t);
+  }
+  basis_.leftCols(free_) = rotated_.leftCols(free_);
+  if (independent && t > 0) {
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i <= j; ++i) H[i + j * ldh] = H[i + t + j * ldh];
+    }
+  }
+  kept_hard_ = independent;
+  return true;
+}
+
+// The kept factorisation becomes the warm working set of this level (sides of the previous set
+// already cleared, saved in saved_ids_ / saved_sides_): rows that leave are removed by Givens
+// rotations, rows that join are appended by one reflector each. False (nothing changed) when
+// that would cost more than factorising the warm set afresh.
+bool HlspWorkspace::update_kept_hard(const signed char* warm) {
+  const int n = num_variables_;
+  const int d = free_;
+  const int h = num_hard_rank_;
+  signed char* side = side_.data();
+  unsigned char* mark = row_mark_.data();
+  int count = 0;
+  for (int j = 0; j < num_hard_; ++j) {
+    const int id = hard_ids_[j];
+    const signed char s = warm[id];
+    if (s != 0 && std::isfinite(s > 0 ? row_upper_(id) : row_lower_(id))) {
+      kept_ids_[count] = id;
+      kept_sides_[count++] = s;
+    }
+  }
+  for (int c = 0; c < count; ++c) side[kept_ids_[c]] = kept_sides_[c];
+  double update_cost = 0.0;
+  int stay = 0;
+  for (int j = 0; j < h; ++j) {
+    const int id = active_hard_[j];
+    if (side[id] == saved_sides_[j]) {
+      mark[id] = 1;
+      ++stay;
+    } else {
+      update_cost += 6.0 * (h - 1 - j) * (n + h);
+    }
+  }
+  update_cost += static_cast<double>(count - stay) * (2.0 * n * d + 4.0 * n * (d - stay));
+  double refactor_cost = 0.0;
+  for (int r = 0; r < std::min(count, d); ++r) refactor_cost += 2.0 * n * d + 4.0 * n * (d - r);
+  if (update_cost >= refactor_cost) {
+    for (int j = 0; j < h; ++j) mark[active_hard_[j]] = 0;
+    for (int c = 0; c < count; ++c) side[kept_ids_[c]] = 0;
+    return false;
+  }
+  num_active_hard_ = h;
+  for (int j = h - 1; j >= 0; --j) {
+    if (mark[active_hard_[j]] == 0) remove_hard_row(j);
+  }
+  for (int c = 0; c < count; ++c) {
+    const int id = kept_ids_[c];
+    if (mark[id] != 0) {
+      mark[id] = 0;
+      continue;
+    }
+    if (!reflect_in_hard_row(id, 0)) side[id] = 0;  // implied by the active rows
+  }
+  hard_valid_ = true;
+  return true;
 }
 
 }  // namespace ahqp::solver

@@ -53,6 +53,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   row_used_.assign(rows, 0);
   row_fixed_.assign(rows, 0);
   row_equal_.assign(rows, 0);
+  row_mark_.assign(rows, 0);
   row_lower_.setZero(total_rows_);
   row_upper_.setZero(total_rows_);
   row_norm_.setOnes(total_rows_);
@@ -97,6 +98,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
 
   snapshot_x_.setZero(n);
   snapshot_basis_.setIdentity(n, n);
+  snapshot_hard_qr_.setZero(n, n);
   snapshot_side_.assign(rows, 0);
   snapshot_active_hard_.assign(rows + 1, 0);
   snapshot_hard_ids_.assign(rows + 1, 0);
@@ -236,7 +238,9 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
   basis_.setIdentity();
   free_ = n;
   num_active_hard_ = 0;
+  num_hard_rank_ = 0;
   num_hard_ = 0;
+  kept_hard_ = false;
   iterations_left_ = settings.max_iterations;
   result.status = HlspStatus::kOptimal;
   result.num_levels = num_levels;
@@ -252,8 +256,10 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
     LevelReport& report = result.levels[static_cast<std::size_t>(k)];
     const int before = iterations_left_;
     restarted_cold_ = false;
+    used_kept_ = false;
     const bool complete = solve_level(k);
     report.restarted_cold = restarted_cold_;
+    report.kept_factorisation = used_kept_;
     report.iterations = before - iterations_left_;
     result.iterations += report.iterations;
     if (!x_.allFinite()) x_ = x_start_;  // defensive: never hand out NaN
@@ -274,6 +280,7 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
       if (k > solved) {
         report.iterations = 0;
         report.restarted_cold = false;
+        report.kept_factorisation = false;
       }
     }
   }
@@ -301,6 +308,10 @@ void HlspWorkspace::take_snapshot(int levels, const HlspResult& result) {
   snapshot_num_active_hard_ = num_active_hard_;
   snapshot_num_hard_ = num_hard_;
   snapshot_iterations_ = result.iterations;
+  snapshot_kept_hard_ = kept_hard_;
+  snapshot_hard_rank_ = kept_hard_ ? num_hard_rank_ : 0;
+  for (int j = 0; j < snapshot_hard_rank_; ++j)
+    snapshot_hard_qr_.col(j).head(j + 1) = hard_qr_.col(j).head(j + 1);
   std::copy_n(result.levels.begin(), levels, snapshot_reports_.begin());
 }
 
@@ -349,6 +360,14 @@ void HlspWorkspace::resume_from(const HlspWorkspace& source, HlspResult& result)
   // The kept levels count against this solve's budget as they would have in a solve of its own;
   // result.iterations counts only the work done here.
   iterations_left_ -= source.snapshot_iterations_;
+  // The kept hard factorisation: its rotated basis is the basis.
+  kept_hard_ = source.snapshot_kept_hard_;
+  if (kept_hard_) {
+    num_hard_rank_ = source.snapshot_hard_rank_;
+    rotated_.leftCols(free_) = basis_.leftCols(free_);
+    for (int j = 0; j < num_hard_rank_; ++j)
+      hard_qr_.col(j).head(j + 1) = source.snapshot_hard_qr_.col(j).head(j + 1);
+  }
   std::copy_n(source.snapshot_reports_.begin(), levels, result.levels.begin());
   // Their final working sets, so a later solve of this workspace on its own starts warm.
   const auto warm_rows = static_cast<std::size_t>(levels) * static_cast<std::size_t>(total_rows_);

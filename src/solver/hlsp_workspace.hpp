@@ -91,7 +91,9 @@ class HlspWorkspace {
   int line_search(double& alpha) const;
   int worst_multiplier();
   void finish_level(int k, LevelReport& report);
-  void fix_rows_in_basis(int count);
+  void fix_rows_in_basis(int count, bool hard_factorised);
+  bool fix_rows_keeping_hard(int count);
+  bool update_kept_hard(const signed char* warm);
   void report_rows(int k, double x_scale, LevelReport& report) const;
 
   int num_variables_ = 0;
@@ -110,7 +112,7 @@ class HlspWorkspace {
 
   // Per row id.
   std::vector<int> row_level_, row_local_;
-  std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_;
+  std::vector<unsigned char> row_is_bound_, row_used_, row_fixed_, row_equal_, row_mark_;
   Eigen::VectorXd row_lower_, row_upper_, row_norm_;
   Eigen::VectorXd row_bound_scale_;     // the larger finite |bound| of each row
   std::vector<int> row_index_;          // a bound row's variable, -1 for a general row
@@ -130,6 +132,8 @@ class HlspWorkspace {
   std::vector<int> saved_ids_;  // the hard working set at the start of the level
   int saved_count_ = 0;
   bool restarted_cold_ = false;  // the current level was restarted by the anti-cycling guard
+  bool kept_hard_ = false;       // the closed level left its hard factorisation for the next
+  bool used_kept_ = false;       // the current level's warm start updated that factorisation
   std::vector<signed char> saved_sides_;
   std::vector<int> kept_ids_;   // scratch of try_warm_jump
   std::vector<int> order_ids_;  // scratch of factorize
@@ -172,7 +176,10 @@ class HlspWorkspace {
   std::vector<int> snapshot_active_hard_, snapshot_hard_ids_;
   int snapshot_num_active_hard_ = 0;
   int snapshot_num_hard_ = 0;
-  int snapshot_iterations_ = 0;  // iterations the kept levels took
+  int snapshot_iterations_ = 0;      // iterations the kept levels took
+  bool snapshot_kept_hard_ = false;  // with the hard factorisation (rotated basis = basis)
+  int snapshot_hard_rank_ = 0;
+  Eigen::MatrixXd snapshot_hard_qr_;
   std::vector<LevelReport> snapshot_reports_;
 };
 

@@ -16,6 +16,9 @@ struct LevelReport {
   int iterations = 0;      ///< active-set changes while this level was being solved
   int rank = 0;            ///< directions of x this level fixed
   bool restarted_cold = false;  ///< the anti-cycling safeguard restarted this warm-started level
+  /// The level's warm start updated the hard factorisation kept from the level above instead of
+  /// factorising its hard working set again.
+  bool kept_factorisation = false;
 };
 
 /// Result of HlspSolver::solve. Sized at setup; a solve never allocates it again.

@@ -23,6 +23,11 @@ struct HlspSettings {
   /// Anti-cycling: a warm-started level that makes more than this many active-set changes per
   /// inequality row it involves (plus 2) restarts once from its cold starting point.
   int warm_changes_per_row = 2;
+  /// Keep the hard working set's factorisation across a level transition that fixes few
+  /// directions, and update it to the next level's warm working set (docs/solver.md, "Kept
+  /// factorisation"); false refactorises the hard rows at every level (the same solution to
+  /// rounding, for comparisons).
+  bool keep_factorisation = true;
 
   HlspError validate() const;
   bool operator==(const HlspSettings&) const = default;
