@@ -97,6 +97,54 @@ inline void gemv_transposed(int m, int c, const double* A, long lda, const doubl
   for (int j = 0; j < c; ++j) y[j] = dot(A + j * lda, x, m);
 }
 
+/// out_k[j·out_stride] = rows[k] · B[:, j] for k < 4 and the c columns of B (n × c, ldb,
+/// column-major): four rows against one pass over B (each column of B is loaded once for all
+/// four, which halves the loads per multiply-add of four separate projections).
+inline void project_rows4(const double* const rows[4], int n, const double* B, long ldb, int c,
+                          double* const out[4], long out_stride) {
+#if defined(__AVX512F__)
+  const double* r0 = rows[0];
+  const double* r1 = rows[1];
+  const double* r2 = rows[2];
+  const double* r3 = rows[3];
+  const int full = n & ~7;
+  const auto mask = static_cast<__mmask8>((1u << (n - full)) - 1u);
+  auto sum = [](__m512d s) {
+    const double t0 = s[4] + s[0], t1 = s[5] + s[1], t2 = s[6] + s[2], t3 = s[7] + s[3];
+    return (t2 + t0) + (t3 + t1);
+  };
+  for (int j = 0; j < c; ++j) {
+    const double* b = B + j * ldb;
+    __m512d a0 = _mm512_setzero_pd();
+    __m512d a1 = _mm512_setzero_pd();
+    __m512d a2 = _mm512_setzero_pd();
+    __m512d a3 = _mm512_setzero_pd();
+    for (int i = 0; i < full; i += 8) {
+      const __m512d v = _mm512_loadu_pd(b + i);
+      a0 = _mm512_fmadd_pd(_mm512_loadu_pd(r0 + i), v, a0);
+      a1 = _mm512_fmadd_pd(_mm512_loadu_pd(r1 + i), v, a1);
+      a2 = _mm512_fmadd_pd(_mm512_loadu_pd(r2 + i), v, a2);
+      a3 = _mm512_fmadd_pd(_mm512_loadu_pd(r3 + i), v, a3);
+    }
+    if (full < n) {
+      const __m512d v = _mm512_maskz_loadu_pd(mask, b + full);
+      a0 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, r0 + full), v, a0);
+      a1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, r1 + full), v, a1);
+      a2 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, r2 + full), v, a2);
+      a3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, r3 + full), v, a3);
+    }
+    out[0][j * out_stride] = sum(a0);
+    out[1][j * out_stride] = sum(a1);
+    out[2][j * out_stride] = sum(a2);
+    out[3][j * out_stride] = sum(a3);
+  }
+#else
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < c; ++j) out[k][j * out_stride] = dot(rows[k], B + j * ldb, n);
+  }
+#endif
+}
+
 /// out[j·out_stride] = row · B[:, j] for the c columns of B (n × c, ldb, column-major).
 inline void project_row(const double* row, int n, const double* B, long ldb, int c, double* out,
                         long out_stride) {

@@ -86,9 +86,7 @@ void HlspWorkspace::factorize() {
   const int ne = lv.num_equalities();
   int m = 0;
   if (free_cols > 0) {
-    for (int i = 0; i < ne; ++i) {
-      project_equality(i, rotated_, r, free_cols, ls_copy_.data() + i, ls_copy_.outerStride());
-    }
+    project_equalities(rotated_, r, free_cols, ls_copy_.data(), 1, ls_copy_.outerStride());
     m = ne;
     for (int j = 0; j < num_soft_; ++j) {
       const int id = soft_ids_[j];
@@ -118,6 +116,39 @@ void HlspWorkspace::project_equality(int i, const Eigen::MatrixXd& basis, int fi
   double* row = work_.data();
   for (int l = 0; l < num_variables_; ++l) row[l] = A(i, l);
   detail::project_row(row, num_variables_, b, ldb, columns, out, out_stride);
+}
+
+// project_equality for every equality row of the level: row i into out[i·row_stride +
+// j·column_stride]. Rows with more than one non-zero go four at a time through one pass over the
+// basis.
+void HlspWorkspace::project_equalities(const Eigen::MatrixXd& basis, int first, int columns,
+                                       double* out, long row_stride, long column_stride) {
+  if (columns <= 0) return;
+  const auto A = problem_->level(level_).A();
+  const int ne = static_cast<int>(A.rows());
+  const int n = num_variables_;
+  const long ldb = basis.outerStride();
+  const double* b = basis.data() + first * ldb;
+  const double* rows[4];
+  double* outs[4];
+  int batch = 0;
+  for (int i = 0; i < ne; ++i) {
+    if (eq_index_[i] >= 0) {
+      project_equality(i, basis, first, columns, out + i * row_stride, column_stride);
+      continue;
+    }
+    // A row of the column-major A is strided: copy it (contiguous dots).
+    double* row = work_.data() + batch * n;
+    for (int l = 0; l < n; ++l) row[l] = A(i, l);
+    rows[batch] = row;
+    outs[batch] = out + i * row_stride;
+    if (++batch == 4) {
+      detail::project_rows4(rows, n, b, ldb, columns, outs, column_stride);
+      batch = 0;
+    }
+  }
+  for (int k = 0; k < batch; ++k)
+    detail::project_row(rows[k], n, b, ldb, columns, outs[k], column_stride);
 }
 
 // Hard row `id` (signed by its side) joins the r rows of the hard factorisation: its
@@ -397,13 +428,13 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   const Eigen::MatrixXd& source = rotated ? rotated_ : basis_;
   const int known = rotated && factor_valid_ && d > num_hard_rank_ ? d - num_hard_rank_ : 0;
   const int project = d - known;
+  // The equality rows come first in fixed_ids_, in their order.
+  project_equalities(source, 0, project, fix_qr_.data(), fix_qr_.outerStride(), 1);
   for (int c = 0; c < count; ++c) {
     const int id = fixed_ids_[c];
     double* out = fix_qr_.col(c).data();
     if (id < 0) {
-      // A row of the column-major A is strided: copy it, then contiguous (vectorised) dots.
       const int i = -1 - id;
-      project_equality(i, source, 0, project, out, 1);
       const double* known_row = ls_copy_.data() + i;
       const long ld = ls_copy_.outerStride();
       for (int j = 0; j < known; ++j) out[project + j] = known_row[j * ld];

@@ -77,6 +77,8 @@ class HlspWorkspace {
   bool project_hard_row(int id, int r, double tolerance);
   void project_equality(int i, const Eigen::MatrixXd& basis, int first, int columns, double* out,
                         long out_stride);
+  void project_equalities(const Eigen::MatrixXd& basis, int first, int columns, double* out,
+                          long row_stride, long column_stride);
   void remove_hard_row(int j);
   bool append_hard_row(int id);
   bool reflect_in_hard_row(int id, int data_rows);
