@@ -415,8 +415,9 @@ void HlspWorkspace::compute_step() {
 void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   const int d = free_;
   if (d == 0) return;
+  // (With no free column left, every fixed row lies in the hard rows' span: nothing to keep.)
   const bool keep = hard_factorised && settings_->keep_factorisation && num_hard_rank_ > 0 &&
-                    count <= kKeepRows && level_ + 1 < problem_->num_levels();
+                    num_hard_rank_ < d && count <= kKeepRows && level_ + 1 < problem_->num_levels();
   if (count == 0) {
     if (keep) fix_rows_keeping_hard(0);
     return;

@@ -59,7 +59,7 @@ struct DriftingStack {
   }
 };
 
-DriftingStack make_stack(std::mt19937& rng) {
+DriftingStack make_stack(std::mt19937& rng, bool dependent) {
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   auto gaussian = [&](int rows, int cols) {
@@ -113,7 +113,18 @@ DriftingStack make_stack(std::mt19937& rng) {
     soft.rows.push_back(row);
   }
   s.base.levels.push_back(soft);
-  s.base.levels.push_back(task(count(1, 4)));
+  DenseLevel second = task(count(1, 4));
+  if (dependent) {
+    // Rows the hard rows span: a limit row itself, a combination of two, a repeated row. Fixing
+    // them can leave a hard row dependent or leave a fixed row no free column.
+    // The limits' rows: bounds on x_0 and x_1 (often active), then the first general row.
+    const std::vector<DenseRow>& limit = s.base.levels[0].rows;
+    second.A.row(0) = limit[0].c;
+    if (second.A.rows() > 1)
+      second.A.row(1) = limit[1].c + 0.5 * limit[static_cast<std::size_t>(n)].c;
+    if (second.A.rows() > 2) second.A.row(2) = 2.0 * second.A.row(0);
+  }
+  s.base.levels.push_back(second);
   s.base.levels.push_back(task(count(n / 3, n)));
   DenseLevel regularisation;
   regularisation.A = Eigen::MatrixXd::Identity(n, n) * (0.1 + 0.9 * uniform(rng));
@@ -131,17 +142,17 @@ double max_abs(const Eigen::VectorXd& v) {
   return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
 }
 
-TEST(HlspSolverKeptFactorisation, DriftingSequencesMatchFromScratchSolves) {
+void check_drifting_sequences(bool dependent, unsigned seed) {
   constexpr int kStacks = 16;
   constexpr int kTicks = 160;
-  std::mt19937 rng(20261222u);
+  std::mt19937 rng(seed);
   int kept_levels = 0;
   long changes = 0;
   long allocations = 0;
   double worst = 0.0;
   int solved = 0;
   for (int s = 0; s < kStacks; ++s) {
-    const DriftingStack stack = make_stack(rng);
+    const DriftingStack stack = make_stack(rng, dependent);
     const DenseHierarchy first = stack.at(0);
     HlspProblem problem = ahqp::solver::testing::make_problem(first);
     HlspSettings keep;
@@ -187,6 +198,16 @@ TEST(HlspSolverKeptFactorisation, DriftingSequencesMatchFromScratchSolves) {
   // The path under test must have run, with many active-set changes around it.
   EXPECT_GE(kept_levels, solved / 2);
   EXPECT_GE(changes, 2 * solved);
+}
+
+TEST(HlspSolverKeptFactorisation, DriftingSequencesMatchFromScratchSolves) {
+  check_drifting_sequences(false, 20261222u);
+}
+
+// The second small task holds rows in the span of the hard rows, so that the kept path also meets
+// hard rows that become dependent and fixed rows without a free column.
+TEST(HlspSolverKeptFactorisation, RowsThatDependOnTheHardRowsToo) {
+  check_drifting_sequences(true, 20261223u);
 }
 
 }  // namespace
