@@ -11,7 +11,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -22,6 +24,10 @@ struct SoakOptions {
   std::string model;
   std::string scene;
   bool details = false;
+  long log_episode = -1;
+  std::string log_file;
+  std::vector<std::string> kinds;
+  double fault_probability = ahqp::faults::SoakSettings{}.fault_probability;
 };
 
 nlohmann::ordered_json to_json(const ahqp::faults::SoakReport& r, bool details) {
@@ -108,12 +114,36 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
   soak->add_option("--model", options->model, "Robot folder or model file (default: models/panda)");
   soak->add_option("--scene", options->scene, "Plant scene (default: the robot folder's scene)");
   soak->add_flag("--details", options->details, "Also list unhandled faults and violations");
+  soak->add_option("--kinds", options->kinds,
+                   "Draw the faults from these kinds only (names as in the report's 'faults'; "
+                   "default: every kind)")
+      ->delimiter(',');
+  soak->add_option("--fault-probability", options->fault_probability,
+                   "Probability that an episode carries a fault")
+      ->check(CLI::Range(0.0, 1.0));
+  soak->add_option("--log-episode", options->log_episode,
+                   "Write this episode's log (counted from 0) to --log-file, to trace it");
+  soak->add_option("--log-file", options->log_file, "Where --log-episode writes (log.csv columns)");
   soak->callback([options, &exit_code] {
     try {
       ahqp::faults::SoakSettings settings;
       settings.ticks = options->ticks;
       settings.seed = options->seed;
       settings.episode_ticks = options->episode_ticks;
+      settings.log_episode = options->log_episode;
+      settings.fault_probability = options->fault_probability;
+      for (const std::string& name : options->kinds) {
+        bool found = false;
+        for (int k = 1; k < ahqp::faults::kNumEpisodeFaults; ++k) {
+          const auto kind = static_cast<ahqp::faults::EpisodeFault>(k);
+          if (to_string(kind) == name) {
+            settings.kinds.push_back(kind);
+            found = true;
+          }
+        }
+        if (!found) throw std::invalid_argument("--kinds: unknown fault kind '" + name + "'");
+      }
+      settings.log_file = options->log_file;
       settings.model_file =
           options->model.empty() ? ahqp::cli::default_robot_dir() : options->model;
       settings.scene_file =

@@ -82,7 +82,7 @@ inline int run_scenario_command(const std::string& command, const std::filesyste
     std::string video_error;
     std::optional<viewer::RunVideoRecorder> recorder;
     if (video) recorder.emplace(s).attach(options);
-    const scenario::RunResult run = scenario::run_scenario(s, options);
+    scenario::RunResult run = scenario::run_scenario(s, options);
     options.on_tick = nullptr;
     std::optional<scenario::RunResult> base;
     if (baseline) {
@@ -96,7 +96,7 @@ inline int run_scenario_command(const std::string& command, const std::filesyste
       std::fprintf(stderr, "%s: note: %s\n", command.c_str(), note.c_str());
     }
     const scenario::WrittenOutputs out =
-        scenario::write_outputs(s, run, base ? &*base : nullptr, out_dir);
+        scenario::write_outputs_releasing_rows(s, run, base ? &*base : nullptr, out_dir);
     for (const std::string& warning : out.warnings) {
       std::fprintf(stderr, "%s: warning: %s\n", command.c_str(), warning.c_str());
     }

@@ -86,7 +86,8 @@ ControllerError ControllerSettings::validate(int n) {
       max_bridged_ticks < 0 || !(rest_speed > 0.0) || !std::isfinite(rest_speed) ||
       !(rest_filter_time >= 0.0) || !std::isfinite(rest_filter_time) ||
       !(speed_guard_fraction > 0.0) || !std::isfinite(speed_guard_fraction) ||
-      !(speed_guard_gain >= 0.0) || !std::isfinite(speed_guard_gain) || !supervisor.valid() ||
+      !(speed_guard_gain >= 0.0) || !std::isfinite(speed_guard_gain) ||
+      !(overspeed_factor >= 1.0) || std::isnan(overspeed_factor) || !supervisor.valid() ||
       !(measurement_filter_time >= 0.0) || !std::isfinite(measurement_filter_time) ||
       solver.validate() != solver::HlspError::kNone) {
     return ControllerError::kBadSettings;
@@ -139,7 +140,8 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   }
   set_supervised_tasks(target_tasks_, yield_task_);
   // The supervisor judges the external torque K_qp (q − q_d − l − o) in radians of the robot
-  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a larger force to switch.
+  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a
+  // larger force to switch.
   if (model.description().stiffness.size() == n) {
     supervisor_.set_joint_weights(settings_.K_qp.cwiseQuotient(model.description().stiffness));
   }
@@ -154,6 +156,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   data_.q_valid = data_.dq_valid = data_.q_d_safe = zero;
   data_.dq_d_safe = data_.ddq_d_safe = zero;
   data_.q_read_prev = data_.dq_read_prev = data_.q_bridged = data_.dq_bridged = zero;
+  data_.q_lag_fresh = data_.dq_lag_fresh = zero;
   data_.dq_rest = zero;
   data_.chi = Eigen::VectorXd::Zero(layout.num_variables());
   data_.chi_other = data_.chi;
@@ -263,6 +266,8 @@ void Controller::anchor_references() {
   data_.dq_d_safe.setZero();
   data_.ddq_d_safe.setZero();
   data_.e_q = (c.q - data_.q_d).cwiseAbs().maxCoeff();
+  data_.q_lag_fresh.setZero();  // the references start at the arm
+  data_.dq_lag_fresh.setZero();
   stack_.finish_transition();
   placement_changes_seen_ = stack_.placement_changes();
   lag_.reset();
@@ -347,6 +352,10 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
       return data_.status;
     }
     leave_braking();
+  } else if (overspeed()) {
+    enter_braking();
+    braking_command();
+    return data_.status;
   }
   stack_.advance(data_.context);
   if (!assemble() || !solve()) {
@@ -379,13 +388,24 @@ Controller::Reading Controller::read_measurement(const Eigen::Ref<const Eigen::V
   data_.dq_read_prev = dq;
   data_.stale_run = repeat ? data_.stale_run + 1 : 0;
   if (data_.stale_run > settings_.max_bridged_ticks) return Reading::kFrozen;
-  if (repeat) {
+  const tasks::TickContext& reference = data_.context;
+  if (repeat && !data_.braking && !data_.safe_state) {
+    // The arm follows its reference (the impedance law makes it) with the lag of the last fresh
+    // measurement: the error terms of (5) hold still while the sensor repeats itself.
+    data_.q_bridged = reference.q_d_prev + data_.q_lag_fresh;
+    data_.dq_bridged = reference.dq_d_prev + data_.dq_lag_fresh;
+    ++data_.bridged_ticks;
+  } else if (repeat) {
     data_.q_bridged = data_.q_valid + data_.dq_valid * settings_.dt;
     data_.dq_bridged = data_.dq_valid;
     ++data_.bridged_ticks;
   } else {
     data_.q_bridged = q;
     data_.dq_bridged = dq;
+    if (!data_.braking && !data_.safe_state) {
+      data_.q_lag_fresh = q - reference.q_d_prev;
+      data_.dq_lag_fresh = dq - reference.dq_d_prev;
+    }
   }
   // The rows, the supervisor and (5) see the estimate q̂: measurement noise would otherwise enter
   // every reference through x_a, the posture and the yield task (docs/controller.md).
@@ -631,6 +651,15 @@ void Controller::braking_command() {
   data_.tau_unlimited = c.g;
   data_.tau_unlimited -= settings_.K_brake.cwiseProduct(c.dq);
   limit_fallback_output();
+}
+
+bool Controller::overspeed() const {
+  if (!(settings_.overspeed_factor <= settings_.velocity_factor)) return false;
+  const Eigen::VectorXd& dq_max = model_.limits().dq_max;
+  for (Eigen::Index i = 0; i < data_.dq_bridged.size(); ++i) {
+    if (std::abs(data_.dq_bridged(i)) > settings_.overspeed_factor * dq_max(i)) return true;
+  }
+  return false;
 }
 
 bool Controller::braking_done(Reading reading) {

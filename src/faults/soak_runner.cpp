@@ -407,6 +407,9 @@ SoakReport run_soak(const SoakSettings& settings) {
     report.max_deviation_by_kind[kind_index] =
         std::max(report.max_deviation_by_kind[kind_index], max_deviation);
     log.samples.resize(static_cast<std::size_t>(k));
+    if (episode == settings.log_episode && !settings.log_file.empty()) {
+      analysis::write_run_log(log, settings.log_file);
+    }
 
     // ---- the episode against the limits and the documented outcome ----
     analysis::LimitCheckSettings check_settings;
@@ -443,7 +446,8 @@ SoakReport run_soak(const SoakSettings& settings) {
         if (report.not_recovered.size() < 20) {
           report.not_recovered.push_back(
               "episode " + std::to_string(episode) + " (" + std::string(to_string(plan.fault)) +
-              "): speed ratio " + std::to_string(recovery.max_measured_speed_ratio) + " (peak " +
+              " at tick " + std::to_string(plan.fault_tick) + "): speed ratio " +
+              std::to_string(recovery.max_measured_speed_ratio) + " (peak " +
               std::to_string(recovery.peak_measured_speed_ratio) + "), saturated run " +
               std::to_string(recovery.max_saturated_run_ticks) + " ticks, not at rest after " +
               std::to_string(recovery.disturbances_not_at_rest) + " of " +

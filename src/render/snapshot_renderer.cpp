@@ -61,6 +61,10 @@ void SnapshotRenderer::set_up(const std::string& what) {
   impl_->model->vis.global.offwidth = std::max(impl_->model->vis.global.offwidth, settings_.width);
   impl_->model->vis.global.offheight =
       std::max(impl_->model->vis.global.offheight, settings_.height);
+  if (settings_.max_shadow_size > 0) {
+    impl_->model->vis.quality.shadowsize =
+        std::min(impl_->model->vis.quality.shadowsize, settings_.max_shadow_size);
+  }
   impl_->data = mj_makeData(impl_->model);
 
   mjv_defaultScene(&impl_->scene);

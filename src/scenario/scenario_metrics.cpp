@@ -165,12 +165,11 @@ Json common_metrics(const Scenario& scenario, const RunResult& run) {
   m["first_limit_violations"] = first;
   {
     // Recovery from the disturbances (issue 11; docs/reliability.md, "Recovery figures").
-    analysis::RecoverySettings recovery_settings;
-    for (const sim::ForceImpulse& push : scenario.disturbances) {
-      recovery_settings.windows.push_back({push.start_time, push.start_time + push.duration});
-    }
+    // Tracked as the run went, over every tick (the kept log may hold every n-th row only).
     const analysis::RecoveryReport recovery =
-        analysis::recovery_figures(run.log, run.limits, recovery_settings);
+        run.recovery_report
+            ? *run.recovery_report
+            : analysis::recovery_figures(run.log, run.limits, recovery_settings(scenario));
     m["disturbances"] = recovery.disturbances;
     m["max_measured_speed_ratio"] = recovery.max_measured_speed_ratio;
     m["peak_measured_speed_ratio"] = recovery.peak_measured_speed_ratio;
@@ -354,6 +353,14 @@ void box_filling_metrics(const Scenario& scenario, const RunResult& run, Json& m
 }
 
 }  // namespace
+
+analysis::RecoverySettings recovery_settings(const Scenario& scenario) {
+  analysis::RecoverySettings settings;
+  for (const sim::ForceImpulse& push : scenario.disturbances) {
+    settings.windows.push_back({push.start_time, push.start_time + push.duration});
+  }
+  return settings;
+}
 
 nlohmann::ordered_json scenario_metrics(const Scenario& scenario, const RunResult& run,
                                         const RunResult* baseline) {

@@ -6,8 +6,12 @@
 #include <ahqp/sim/mujoco_plant.hpp>
 
 #include <algorithm>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <cctype>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 namespace ahqp::scenario {
@@ -162,9 +166,19 @@ void record_output_folder(const std::filesystem::path& out_dir) {
   if (!out) throw std::runtime_error((out_dir / kOutputManifest).string() + ": cannot write");
 }
 
-WrittenOutputs write_outputs(const Scenario& scenario, const RunResult& run,
-                             const RunResult* baseline, const std::filesystem::path& out_dir,
-                             const OutputSettings& settings) {
+namespace {
+
+// Frees the rows a run kept for its figures and plots, and gives the freed heap back to the system
+// (glibc keeps freed small blocks otherwise; the renderer's large buffers are mapped afresh).
+void release_rows(RunResult& run) {
+  std::vector<analysis::RunLogSample>().swap(run.log.samples);
+  std::vector<double>().swap(run.tau_dev);
+  std::vector<Eigen::Vector3d>().swap(run.tool_position);
+}
+
+WrittenOutputs write_all(const Scenario& scenario, const RunResult& run, const RunResult* baseline,
+                         const std::filesystem::path& out_dir, const OutputSettings& settings,
+                         const std::function<void()>& before_snapshots) {
   WrittenOutputs written;
   std::error_code error;
   std::filesystem::create_directories(out_dir, error);
@@ -215,6 +229,7 @@ WrittenOutputs write_outputs(const Scenario& scenario, const RunResult& run,
       written.errors.push_back(std::string("plots: ") + e.what());
     }
   }
+  if (before_snapshots) before_snapshots();
   if (settings.snapshots) {
     try {
       write_snapshots(scenario, run, out_dir, written);
@@ -232,6 +247,27 @@ WrittenOutputs write_outputs(const Scenario& scenario, const RunResult& run,
     written.errors.push_back(e.what());
   }
   return written;
+}
+
+}  // namespace
+
+WrittenOutputs write_outputs(const Scenario& scenario, const RunResult& run,
+                             const RunResult* baseline, const std::filesystem::path& out_dir,
+                             const OutputSettings& settings) {
+  return write_all(scenario, run, baseline, out_dir, settings, nullptr);
+}
+
+WrittenOutputs write_outputs_releasing_rows(const Scenario& scenario, RunResult& run,
+                                            RunResult* baseline,
+                                            const std::filesystem::path& out_dir,
+                                            const OutputSettings& settings) {
+  return write_all(scenario, run, baseline, out_dir, settings, [&run, baseline] {
+    release_rows(run);
+    if (baseline) release_rows(*baseline);
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+  });
 }
 
 }  // namespace ahqp::scenario

@@ -1,5 +1,6 @@
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/robot/robot_model.hpp>
+#include <ahqp/scenario/scenario_metrics.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
 #include <ahqp/scenario/scenario_stack.hpp>
 #include <ahqp/sim/force_impulse.hpp>
@@ -291,6 +292,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     row = blank;
   }
   analysis::LimitChecker checker(model.limits(), n);
+  analysis::RecoveryTracker recovery(model.limits(), n, recovery_settings(scenario));
   if (!record) true_gravity.reset();
   if (true_gravity) result.tau_dev.reserve(static_cast<std::size_t>(kept_rows));
   if (record) result.tool_position.reserve(static_cast<std::size_t>(kept_rows));
@@ -411,6 +413,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.solve_us = options.log_solve_time ? data.solve_us : 0.0;
     status_text(data, sample.status);
     checker.add(sample);
+    recovery.add(sample);
     if (writer) writer->write(sample);
     if (controller::is_fault(data.status)) {
       if (result.safe_state_ticks == 0) {
@@ -465,6 +468,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     result.log.samples.resize(static_cast<std::size_t>((ticks_run + stride - 1) / stride));
   result.ticks_run = ticks_run;
   result.limit_report = checker.finish();
+  result.recovery_report = recovery.finish();
   if (writer) {
     try {
       writer->close();

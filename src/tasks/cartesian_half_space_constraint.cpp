@@ -28,7 +28,9 @@ void CartesianHalfSpaceConstraint::write(const TickContext& context, TaskRows& r
     const double distance = planes_[k].offset - planes_[k].normal.dot(p_d);
     rows.C.block(r, layout.xdot_offset(), 1, 3) = planes_[k].normal.transpose();
     rows.lower(r) = -std::numeric_limits<double>::infinity();
-    rows.upper(r) = std::min(distance / context.dt, braking_velocity(distance, decel_, context.dt));
+    rows.upper(r) = distance >= 0.0 ? std::min(distance / context.dt,
+                                               braking_velocity(distance, decel_, context.dt))
+                                    : -braking_velocity(-distance, decel_, context.dt);
   }
 }
 

@@ -4,10 +4,13 @@
 #include <ahqp/faults/soak_stack.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
+#include <ahqp/tasks/cartesian_half_space_constraint.hpp>
 #include <ahqp/tasks/target_task.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -137,6 +140,59 @@ TEST(FaultLatch, StaleMeasurementWhileMovingIsBridgedByExtrapolation) {
   EXPECT_GT(speed, 0.5);        // moving (not vacuous)
   EXPECT_GT(read_error, 0.01);  // the repeat falls behind
   EXPECT_LT(used_error, 0.003);
+}
+
+TEST(FaultLatch, ContradictoryPlanesHoldTheReferenceBetweenThemWithoutALimitCycle) {
+  // The soak's contradictory_constraints fault during a reach along x: two planes of the "user"
+  // level, x <= x_d - 5 cm and x >= x_d + 5 cm, no x_d can meet. Their least-violating point is
+  // the middle, where x_d must come to rest (kinematic: the arm follows q_d exactly, so only the
+  // references are judged). A one-tick return onto each plane (-d/dt) is a dead-beat demand the
+  // hard level's rate limits cannot follow: x_d swung through the middle at up to 0.9 m/s for
+  // as long as the planes stood (soak seed 1, episode 274).
+  Rig rig;
+  controller::Controller& controller = rig.controller;
+  controller::Stack& stack = controller.stack();
+  const int n = rig.model.num_joints();
+  controller.reset(rig.model.home(), Eigen::VectorXd::Zero(n));
+  auto& target = static_cast<tasks::TargetTask&>(stack.task(stack.find_task(kTargetTaskName)));
+  auto& planes = static_cast<tasks::CartesianHalfSpaceConstraint&>(
+      stack.task(stack.find_task(kUserPlanesName)));
+  Eigen::Isometry3d X_Wt = rig.X_W0;
+  X_Wt.translation().x() += 0.25;
+  target.reset_target(rig.X_W0);
+  target.set_target(X_Wt);
+  Eigen::VectorXd q = rig.model.home(), dq = Eigen::VectorXd::Zero(n);
+  double middle = 0.0, speed_at_fault = 0.0, late_speed = 0.0, late_offset = 0.0;
+  for (long k = 0; k < 2500; ++k) {
+    if (k == 250) {
+      middle = controller.data().X_Wd.translation().x();
+      speed_at_fault = std::abs(controller.data().xdot_d(0));
+      tasks::HalfSpace below;  // x <= x_d - 5 cm
+      below.normal = Eigen::Vector3d::UnitX();
+      below.offset = middle - 0.05;
+      tasks::HalfSpace above;  // x >= x_d + 5 cm
+      above.normal = -Eigen::Vector3d::UnitX();
+      above.offset = -(middle + 0.05);
+      planes.set_plane(0, below);
+      planes.set_plane(1, above);
+      stack.activate(stack.find_task(kUserPlanesName));
+    }
+    ASSERT_FALSE(controller::is_fault(controller.tick(q, dq))) << "tick " << k;
+    q = controller.data().q_d;
+    dq = controller.data().dq_d;
+    if (k >= 1500) {
+      late_speed = std::max(late_speed, std::abs(controller.data().xdot_d(0)));
+      late_offset =
+          std::max(late_offset, std::abs(controller.data().X_Wd.translation().x() - middle));
+    }
+  }
+  std::printf(
+      "x_d along x: %.3f m/s at the fault; last second: |v| <= %.4f m/s, %.4f m from the "
+      "middle\n",
+      speed_at_fault, late_speed, late_offset);
+  EXPECT_GT(speed_at_fault, 0.05);  // the reference was moving along x when the planes came
+  EXPECT_LT(late_speed, 0.01);      // at rest between them, no limit cycle
+  EXPECT_LT(late_offset, 0.01);     // on their least-violating point
 }
 
 }  // namespace

@@ -84,22 +84,53 @@ TEST(SoakRunner, AShortLastEpisodeInjectsNoFaultItCannotCheck) {
   EXPECT_EQ(run_soak(settings).faults_unhandled, 0);
 }
 
-TEST(SoakRunner, LargePushesAreRecoveredFrom) {
-  SoakSettings settings = small_soak(8000, 21);
-  settings.kinds = {EpisodeFault::kLargePush};
-  settings.fault_probability = 1.0;
-  const SoakReport report = run_soak(settings);
-  EXPECT_EQ(report.faults_injected, 4);
-  EXPECT_EQ(report.limit_violations, 0) << describe(report);
-  EXPECT_EQ(report.faults_unhandled, 0) << describe(report);
+// Every episode's recovery figures within the issue's bounds (issue 11: measured speeds back within
+// their limits 0.3 s after each disturbance, no saturated run beyond 50 ticks, the arm at rest).
+void expect_recovered(const SoakReport& report) {
   std::string not_recovered;
   for (const std::string& line : report.not_recovered) not_recovered += line + "\n";
+  EXPECT_EQ(report.limit_violations, 0) << describe(report);
+  EXPECT_EQ(report.faults_unhandled, 0) << describe(report);
   EXPECT_EQ(report.episodes_not_recovered, 0) << not_recovered;
-  EXPECT_LE(report.max_measured_speed_ratio, 1.0);
-  EXPECT_LE(report.max_saturated_run_ticks, kMaxSaturatedRunTicks);
-  EXPECT_GE(report.disturbances, 4);
+  EXPECT_LE(report.max_measured_speed_ratio, 1.0) << not_recovered;
+  EXPECT_LE(report.max_saturated_run_ticks, kMaxSaturatedRunTicks) << not_recovered;
   EXPECT_EQ(report.disturbances_not_at_rest, 0);
   EXPECT_EQ(report.episodes_ending_braked, 0);
+}
+
+// A soak whose every episode carries a fault of `kind`.
+SoakReport soak_of(EpisodeFault kind, long ticks, std::uint64_t seed) {
+  SoakSettings settings = small_soak(ticks, seed);
+  settings.kinds = {kind};
+  settings.fault_probability = 1.0;
+  return run_soak(settings);
+}
+
+TEST(SoakRunner, LargePushesAreRecoveredFrom) {
+  const SoakReport report = soak_of(EpisodeFault::kLargePush, 8000, 21);
+  EXPECT_EQ(report.faults_injected, 4);
+  EXPECT_GE(report.disturbances, 4);
+  expect_recovered(report);
+}
+
+TEST(SoakRunner, StaleRunsDuringFastReachesLeaveNoOverspeed) {
+  // 50 episodes, each with 1-20 repeated measurements in a reach at up to 0.95 q̇_max. Bridged by
+  // extrapolating at constant q̇, the impedance's error terms wound up while the reference
+  // accelerated, and 2 of these episodes ended 1.14 q̇_max fast after the repeats (1 braked).
+  const SoakReport report = soak_of(EpisodeFault::kStale, 100000, 3);
+  EXPECT_EQ(report.faults_injected, 50);
+  expect_recovered(report);
+}
+
+TEST(SoakRunner, LargePushesAreBrakedBeforeTheSpringClosesTheirGap) {
+  // 40 pushes of 100-300 N. Without the overspeed braking (the braking mode beyond 1.05 q̇_max),
+  // a push that left a joint 0.1 rad behind its reference, still at speed, had the spring close
+  // that gap: a joint at its torque limit for 89 ticks after the recovery window.
+  const SoakReport report = soak_of(EpisodeFault::kLargePush, 80000, 3);
+  EXPECT_EQ(report.faults_injected, 40);
+  EXPECT_GT(report.braking_entries, 0);
+  EXPECT_EQ(report.braking_exits, report.braking_entries);
+  expect_recovered(report);
 }
 
 // One fault kind per test, on the nominal plant (episode 0) and on the perturbed one (±20 %

@@ -93,6 +93,17 @@ if(TARGET ahqp_cli)
   endforeach()
 endif()
 
+if(TARGET ahqp_cli)
+  # Issue 11.8: peak RSS of `ahqp run` (a child process) at most 200 MB, the same for 40 s and
+  # 120 s (the run keeps at most 30000 rows; beyond that its memory must not grow).
+  add_executable(test_run_memory test_run_memory.cpp)
+  target_link_libraries(test_run_memory PRIVATE GTest::gtest_main)
+  target_compile_definitions(test_run_memory PRIVATE ${_scenario_test_definitions}
+                             AHQP_CLI="$<TARGET_FILE:ahqp_cli>")
+  add_dependencies(test_run_memory ahqp_cli)
+  gtest_discover_tests(test_run_memory PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
 # Off-nominal runs of the shipped scenarios, edited (issue 11): hard pushes and hands, every stack,
 # start states outside the ranges or the box.
 add_executable(test_scenario_safety test_scenario_safety.cpp)

@@ -1,6 +1,7 @@
 // A short scenario run: the log has the contract's columns and one row per tick, metrics.json
 // has the common and the kind's fields, the run is deterministic, and the figures agree with
 // quantities recomputed here from the log.
+#include <ahqp/analysis/recovery.hpp>
 #include <ahqp/analysis/run_log.hpp>
 #include <ahqp/scenario/scenario_file.hpp>
 #include <ahqp/scenario/scenario_metrics.hpp>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -41,6 +43,41 @@ TEST(ScenarioRun, CompletesWithOneRowPerTick) {
     ASSERT_NEAR(run.log.samples[k].t - run.log.samples[k - 1].t, 1e-3, 1e-12);
   }
   EXPECT_TRUE(run.tau_dev.empty());  // a figure of lift and reach-interrupted only
+}
+
+TEST(ScenarioRun, RecoveryFiguresOfAStridedRunCoverEveryTick) {
+  // A run that keeps every 16th row only (as a run beyond 30 s does with max_kept_rows = 30000):
+  // metrics.json's recovery figures are those of the whole streamed log, recomputed here from
+  // log.csv; the kept rows alone would time the rest after the push to 16 ms.
+  const fs::path dir = fs::temp_directory_path() / "ahqp_scenario_run_strided";
+  fs::create_directories(dir);
+  scenario::RunOptions options;
+  options.log_file = dir / "log.csv";
+  options.max_kept_rows = 97;
+  const scenario::RunResult run = scenario::run_scenario(short_scenario(), options);
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_EQ(run.log_stride, 16);
+  const analysis::RunLog full = analysis::read_run_log(dir / "log.csv");
+  ASSERT_EQ(full.samples.size(), 1500u);
+  const analysis::RecoverySettings settings = scenario::recovery_settings(short_scenario());
+  const analysis::RecoveryReport exact = analysis::recovery_figures(full, run.limits, settings);
+  const analysis::RecoveryReport strided =
+      analysis::recovery_figures(run.log, run.limits, settings);
+  const auto m = scenario::scenario_metrics(short_scenario(), run);
+  EXPECT_EQ(m["disturbances"].get<int>(), exact.disturbances);
+  EXPECT_EQ(exact.disturbances, 1);
+  EXPECT_NEAR(m["max_time_to_rest_s"].get<double>(), exact.max_time_to_rest_s, 1e-9);
+  EXPECT_NEAR(m["peak_measured_speed_ratio"].get<double>(), exact.peak_measured_speed_ratio, 1e-9);
+  EXPECT_NEAR(m["max_measured_speed_ratio"].get<double>(), exact.max_measured_speed_ratio, 1e-9);
+  EXPECT_EQ(m["max_saturated_run_ticks"].get<int>(), exact.max_saturated_run_ticks);
+  EXPECT_EQ(m["peak_saturated_run_ticks"].get<int>(), exact.peak_saturated_run_ticks);
+  EXPECT_EQ(m["disturbances_not_at_rest"].get<int>(), exact.disturbances_not_at_rest);
+  EXPECT_EQ(m["braking_ticks"].get<int>(), exact.braking_ticks);
+  std::printf("time to rest: %.3f s over every tick, %.3f s over the kept rows\n",
+              exact.max_time_to_rest_s, strided.max_time_to_rest_s);
+  EXPECT_GT(exact.max_time_to_rest_s, 0.0);
+  EXPECT_NE(exact.max_time_to_rest_s, strided.max_time_to_rest_s);  // what the stride changed
+  fs::remove_all(dir);
 }
 
 TEST(ScenarioRun, LogFileHasTheContractColumns) {

@@ -59,6 +59,36 @@ struct RecoveryReport {
   int braking_ticks = 0;  ///< ticks whose status is the braking mode ("braking")
 };
 
+/// The same figures row by row, as a run goes (a long run streams its log and keeps only every
+/// n-th row: its figures come from every tick all the same). add() does not allocate.
+class RecoveryTracker {
+ public:
+  /// The joints judged: the first min(num_joints, limits' size).
+  RecoveryTracker(const robot::JointLimits& limits, int num_joints,
+                  const RecoverySettings& settings = {});
+  void add(const RunLogSample& sample);
+  /// The report over every row added (the arm's rest after the last disturbance judged as far as
+  /// the run went). Further add()s continue from where it was.
+  RecoveryReport finish() const;
+
+ private:
+  /// Ends the rest search after a disturbance: rest found at `rest_t`, or not.
+  void close_search(RecoveryReport& report, double rest_t, bool found) const;
+
+  robot::JointLimits limits_;
+  RecoverySettings settings_;
+  Eigen::Index n_ = 0;
+  long ticks_ = 0;
+  double t_first_ = 0.0, t_prev_ = 0.0, alpha_ = 1.0;
+  bool in_disturbance_ = false;
+  bool disturbed_before_ = false;  // a disturbance ended earlier
+  double last_disturbed_t_ = 0.0;  // t of the last disturbed tick
+  bool searching_ = false;         // looking for rest after the last disturbance
+  Eigen::VectorXd filtered_;
+  std::vector<int> saturated_run_, unexcused_run_;
+  RecoveryReport report_;
+};
+
 RecoveryReport recovery_figures(const RunLog& log, const robot::JointLimits& limits,
                                 const RecoverySettings& settings = {});
 

@@ -33,8 +33,12 @@ struct ControllerTunables {
   double velocity_factor = 2.0;
   bool limit_torque = true;  ///< saturate τ to τ_max and its change to τ̇_max (counting both)
   /// A measurement that repeats the previous one bit for bit while the arm moves (|q̇| > 0) is
-  /// stale (a moving joint's encoder never repeats): up to this many consecutive ticks are bridged
-  /// by extrapolating the last fresh measurement, q ← q + q̇ Δt; later repeats are used as read.
+  /// stale (a moving joint's encoder never repeats): up to this many consecutive ticks are bridged;
+  /// later repeats are used as read. Bridged, the arm is taken to follow its reference with the
+  /// lag it had at the last fresh measurement: q ← q_d(t−Δt) + (q − q_d)_fresh, the same for q̇
+  /// (the impedance law's error terms then hold still instead of winding up as if the arm had
+  /// stopped or coasted); in the braking mode and the safe state, where no reference leads the
+  /// arm, by extrapolating the last fresh measurement, q ← q + q̇ Δt.
   int max_bridged_ticks = 20;
   /// The braking mode (a finite measurement beyond the plausibility range: the arm was pushed
   /// hard): τ = g(q) − K_brake q̇ from each tick's fresh q, q̇ (n, N·m·s/rad); empty: K_qd.
@@ -50,6 +54,14 @@ struct ControllerTunables {
   /// velocity reflex fires at q̇_max). 0 gain: off.
   double speed_guard_fraction = 0.97;
   double speed_guard_gain = 3.0;
+  /// A fresh, in-range measurement with |q̇_i| above overspeed_factor q̇_max,i enters the braking
+  /// mode too: the arm is not following its reference (a push, a collision). The impedance's
+  /// spring would otherwise close the gap the disturbance opened at more than q̇_max, torque-rate
+  /// limited and saturated for hundreds of ticks (soak, issue 11); braked to rest, the references
+  /// are re-anchored at the arm, so there is no gap left to close. Must lie in [1,
+  /// velocity_factor]; above velocity_factor it is off. Tracking a reference at q̇_max overshoots it
+  /// by up to 4 % (no feed-forward), hence the margin.
+  double overspeed_factor = 1.05;
   double rest_filter_time = 0.02;
   int rest_ticks = 50;
   /// s: time constant T of the joint-position estimate the references and the supervisor are
@@ -128,6 +140,8 @@ struct ControllerData {
   Eigen::VectorXd dq_d_safe, ddq_d_safe;
   /// The previous raw measurement (to recognise a repeat), and the state used in its place.
   Eigen::VectorXd q_read_prev, dq_read_prev, q_bridged, dq_bridged;
+  /// The last fresh measurement's lag behind the reference, q − q_d(t−Δt) and q̇ − q̇_d(t−Δt).
+  Eigen::VectorXd q_lag_fresh, dq_lag_fresh;
   int stale_run = 0;  ///< consecutive repeats so far
   /// The braking mode's low-passed measured q̇ and its consecutive at-rest ticks.
   Eigen::VectorXd dq_rest;
@@ -220,6 +234,8 @@ class Controller {
   void limit_fallback_output();
   void enter_braking();
   void braking_command();
+  /// A fresh measurement beyond overspeed_factor q̇_max on some joint.
+  bool overspeed() const;
   /// True once the braking mode may end (in range, at rest for rest_ticks).
   bool braking_done(Reading reading);
   void leave_braking();

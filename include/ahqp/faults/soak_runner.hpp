@@ -32,6 +32,10 @@ struct SoakSettings {
   /// friction model, measurement noise of noise_q rad / noise_dq rad/s.
   double mass_fraction = 0.2;
   double noise_q = 1e-5, noise_dq = 1e-4;
+  /// Writes the log of episode `log_episode` (counted from 0) to `log_file` (log.csv's columns),
+  /// to trace one episode; -1: none.
+  long log_episode = -1;
+  std::filesystem::path log_file;
 
   /// The first problem found, naming the field; empty when valid.
   std::string validate() const;

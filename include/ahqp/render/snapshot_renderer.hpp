@@ -33,6 +33,11 @@ struct SnapshotSettings {
   int width = 800;
   int height = 600;
   CameraSettings camera;
+  /// The shadow map's side (texels) is at most this (a scene asking for less keeps its own).
+  /// MuJoCo's default, 4096, is a 64 MB depth texture (4096² × 4 bytes), 50 MB of a run's peak
+  /// memory; at 2048 an 800 × 600 snapshot of the Panda scene differs in 37 pixels on the
+  /// shadows' edges. 0: the scene's own size.
+  int max_shadow_size = 2048;
 };
 
 /// A coloured sphere drawn on top of the scene (a target, the person's hand, x_d).

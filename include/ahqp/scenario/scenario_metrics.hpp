@@ -2,6 +2,7 @@
 // kind's own (issue 5; definitions in docs/scenarios.md).
 #pragma once
 
+#include <ahqp/analysis/recovery.hpp>
 #include <ahqp/scenario/scenario.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
 
@@ -13,5 +14,9 @@ namespace ahqp::scenario {
 /// supervisor off) its figures are added under "baseline".
 nlohmann::ordered_json scenario_metrics(const Scenario& scenario, const RunResult& run,
                                         const RunResult* baseline = nullptr);
+
+/// How the recovery figures of `scenario` are judged: its pushes are disturbances (the log's f_h
+/// column does not carry them), besides the logged force.
+analysis::RecoverySettings recovery_settings(const Scenario& scenario);
 
 }  // namespace ahqp::scenario

@@ -54,4 +54,15 @@ WrittenOutputs write_outputs(const Scenario& scenario, const RunResult& run,
                              const RunResult* baseline, const std::filesystem::path& out_dir,
                              const OutputSettings& settings = {});
 
+/// The same, for a caller done with the runs' kept rows: once metrics.json and the plots are
+/// written, the rows `run` and `baseline` kept for them (RunResult::log's samples, tool_position,
+/// tau_dev; up to RunOptions::max_kept_rows each, about 26 MB) are released and the freed heap is
+/// handed back to the system before the snapshot renderer starts, so that a long run's peak memory
+/// is the renderer's or the run's, not their sum (`ahqp run`, docs/scenarios.md). The written files
+/// are the same as write_outputs()'s.
+WrittenOutputs write_outputs_releasing_rows(const Scenario& scenario, RunResult& run,
+                                            RunResult* baseline,
+                                            const std::filesystem::path& out_dir,
+                                            const OutputSettings& settings = {});
+
 }  // namespace ahqp::scenario

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/analysis/recovery.hpp>
 #include <ahqp/analysis/run_log.hpp>
 #include <ahqp/controller/compliance_supervisor.hpp>
 #include <ahqp/robot/joint_limits.hpp>
@@ -111,6 +112,9 @@ struct RunResult {
   std::string failure;
   /// The limit check of every tick, made as the run went (DESIGN.md's limits rule).
   std::optional<analysis::LimitCheckReport> limit_report;
+  /// The recovery figures over every tick (analysis::RecoveryTracker, recovery_settings()), as
+  /// the run went; empty: computed from `log` (every row kept).
+  std::optional<analysis::RecoveryReport> recovery_report;
   long ticks_run = 0;              ///< control ticks simulated
   long log_stride = 1;             ///< RunResult::log holds ticks 0, log_stride, 2 log_stride, ...
   std::filesystem::path log_file;  ///< where the full log was streamed (RunOptions::log_file)
