@@ -1,6 +1,7 @@
 #include <ahqp/controller/control_loop.hpp>
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/robot/robot_model.hpp>
+#include <ahqp/scenario/scenario_metrics.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
 #include <ahqp/scenario/scene_setup.hpp>
 #include <ahqp/scenario/scenario_stack.hpp>
@@ -253,6 +254,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     row = blank;
   }
   analysis::LimitChecker checker(model.limits(), n);
+  analysis::RecoveryTracker recovery(model.limits(), n, recovery_settings(scenario));
   if (true_gravity) result.tau_dev.reserve(static_cast<std::size_t>(kept_rows));
   if (record) result.tool_position.reserve(static_cast<std::size_t>(kept_rows));
   result.target_events.resize(scenario.target_events.size());
@@ -325,6 +327,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sample.solve_us = options.log_solve_time ? data.solve_us : 0.0;
     status_text(data, sample.status);
     checker.add(sample);
+    recovery.add(sample);
     if (writer) writer->write(sample);
     if (controller::is_fault(data.status)) {
       if (result.safe_state_ticks == 0) {
@@ -439,6 +442,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     result.log.samples.resize(static_cast<std::size_t>((ticks_run + stride - 1) / stride));
   result.ticks_run = ticks_run;
   result.limit_report = checker.finish();
+  result.recovery_report = recovery.finish();
   if (writer) {
     try {
       writer->close();
