@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     // A target 0.2 m forward, 0.1 m to the left and 0.14 m below the home tool pose.
-    auto& target = static_cast<ahqp::tasks::TargetTask&>(controller.stack().task(ids.target));
+    ahqp::tasks::TargetTask& target = controller.stack().target_task(ids.target);
     Eigen::Isometry3d X_t = controller.data().X_Wd;
     X_t.translation() += Eigen::Vector3d(0.2, 0.1, -0.14);
     target.set_target(X_t);

@@ -85,11 +85,11 @@ py::array_t<double> pose7(const Eigen::Isometry3d& X) {
 tasks::TargetTask& target_task(Stack& s, const py::object& task) {
   if (task.is_none()) {
     for (int id = 0; id < s.num_tasks(); ++id) {
-      if (auto* t = dynamic_cast<tasks::TargetTask*>(&s.task(id))) return *t;
+      if (auto* t = s.task(id).as_target()) return *t;
     }
     throw py::value_error("the stack has no target task");
   }
-  auto* t = dynamic_cast<tasks::TargetTask*>(&s.task(task_id(s, task)));
+  auto* t = s.task(task_id(s, task)).as_target();
   if (t == nullptr) throw py::value_error("task is not a target task");
   return *t;
 }

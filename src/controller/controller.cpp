@@ -130,16 +130,14 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
     problems_.emplace_back(capacity);
     solvers_.emplace_back(capacity, settings_.solver);
   }
-  for (int id = 0; id < stack_.num_tasks(); ++id) {
-    if (dynamic_cast<tasks::TargetTask*>(&stack_.task(id)) != nullptr) target_tasks_.push_back(id);
-    if (dynamic_cast<tasks::YieldTask*>(&stack_.task(id)) != nullptr) yield_task_ = id;
-    if (dynamic_cast<tasks::CartesianLimitsConstraint*>(&stack_.task(id)) != nullptr) {
-      box_tasks_.push_back(id);
-    }
+  for (int id : stack_.ids_of(&tasks::Task::as_cartesian_limits)) {
+    boxes_.push_back(&stack_.cartesian_limits(id));
   }
-  set_supervised_tasks(target_tasks_, yield_task_);
+  const std::vector<int> yields = stack_.ids_of(&tasks::Task::as_yield);
+  set_supervised_tasks(stack_.ids_of(&tasks::Task::as_target), yields.empty() ? -1 : yields.back());
   // The supervisor judges the external torque K_qp (q − q_d − l − o) in radians of the robot
-  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a larger force to switch.
+  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a
+  // larger force to switch.
   if (model.description().stiffness.size() == n) {
     supervisor_.set_joint_weights(settings_.K_qp.cwiseQuotient(model.description().stiffness));
   }
@@ -161,13 +159,15 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
 }
 
 void Controller::set_supervised_tasks(std::vector<int> target_tasks, int yield_task) {
+  std::vector<tasks::TargetTask*> targets;
+  for (int id : target_tasks) targets.push_back(&stack_.target_task(id));  // throws if not one
+  tasks::YieldTask* yield = yield_task == -1 ? nullptr : &stack_.yield_task(yield_task);
   target_tasks_ = std::move(target_tasks);
+  targets_ = std::move(targets);
   yield_task_ = yield_task;
+  yield_ = yield;
   // Sized here, so that handing it the supervisor's offset at a switch does not allocate.
-  if (auto* yield =
-          yield_task_ >= 0 ? dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)) : nullptr) {
-    yield->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
-  }
+  if (yield_ != nullptr) yield_->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
 }
 
 const solver::HlspProblem& Controller::problem() const {
@@ -240,9 +240,8 @@ void Controller::anchor_references() {
   c.dq_d_prev.setZero();
   c.ddq_d_prev.setZero();
   c.X_Wd_prev = c.X_Wa;
-  for (int id : box_tasks_) {
-    const tasks::CartesianLimits& box =
-        static_cast<const tasks::CartesianLimitsConstraint&>(stack_.task(id)).limits();
+  for (const tasks::CartesianLimitsConstraint* constraint : boxes_) {
+    const tasks::CartesianLimits& box = constraint->limits();
     if (!box.position) continue;
     c.X_Wd_prev.translation() = c.X_Wd_prev.translation().cwiseMax(box.p_min).cwiseMin(box.p_max);
   }
@@ -515,24 +514,24 @@ void Controller::supervise() {
 }
 
 void Controller::switch_behaviour(Behaviour to) {
-  for (int id : target_tasks_) {
+  for (std::size_t k = 0; k < target_tasks_.size(); ++k) {
+    const int id = target_tasks_[k];
     if (to == Behaviour::kFree) {
       // While it fades out, the target pulls x_d onto the tool where it is, not on towards a
       // target the arm is blocked from (which would wind q_d up through the CLIK meanwhile).
       // Through the target's smoothing filter, so that the requested ẋ_d does not jump.
-      static_cast<tasks::TargetTask&>(stack_.task(id)).set_target(data_.context.X_Wa);
+      targets_[k]->set_target(data_.context.X_Wa);
       stack_.deactivate(id);
     } else {
       // The new equilibrium is where x_d is now.
-      static_cast<tasks::TargetTask&>(stack_.task(id)).reset_target(data_.X_Wd);
+      targets_[k]->reset_target(data_.X_Wd);
       stack_.activate(id);
     }
   }
-  if (yield_task_ >= 0) {
+  if (yield_ != nullptr) {
     if (to == Behaviour::kFree) {
       // q_d relaxes onto q less the static offset: the joints keep carrying the unmodelled load.
-      if (auto* yield = dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)))
-        yield->set_offset(supervisor_.offset());
+      yield_->set_offset(supervisor_.offset());
       stack_.activate(yield_task_);
     } else {
       stack_.deactivate(yield_task_);

@@ -25,6 +25,7 @@ ReachScript::ReachScript(const robot::RobotModel& model, tasks::Layout layout) :
   dq_ = Eigen::VectorXd::Zero(n);
   q_measured_ = q_;
   push_ = Eigen::VectorXd::Zero(n);
+  if (ids_.target >= 0) target_ = &controller_->stack().target_task(ids_.target);
   controller_->reset(q_, dq_);
   X_first_ = controller_->data().X_Wd;
   X_first_.translation() << 0.7, 0.0, 0.4;
@@ -42,7 +43,7 @@ TickStatus ReachScript::step() {
   Stack& stack = controller_->stack();
   const bool augmented = stack.layout().augmented();
   if (augmented) {
-    auto& target = static_cast<tasks::TargetTask&>(stack.task(ids_.target));
+    tasks::TargetTask& target = *target_;
     if (k == 0) target.set_target(X_first_);
     if (k == remove_tick) stack.swap(ids_.target, ids_.yield);
     if (k == restore_tick) {

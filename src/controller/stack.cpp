@@ -1,6 +1,12 @@
 #include <ahqp/controller/stack.hpp>
+#include <ahqp/tasks/cartesian_half_space_constraint.hpp>
+#include <ahqp/tasks/cartesian_limits_constraint.hpp>
+#include <ahqp/tasks/posture_task.hpp>
+#include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/yield_task.hpp>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace ahqp::controller {
 
@@ -137,6 +143,42 @@ int Stack::find_level(std::string_view name) const {
     if (level_names_[k] == name) return static_cast<int>(k);
   }
   return -1;
+}
+
+namespace {
+
+template <class T>
+T& checked(Stack& stack, int id, T* (tasks::Task::*as)(), const char* kind) {
+  tasks::Task* task = stack.find(id);
+  if (task == nullptr) {
+    throw std::invalid_argument("stack: no task with id " + std::to_string(id) + " (expected " +
+                                kind + "; the stack has " + std::to_string(stack.num_tasks()) +
+                                " tasks)");
+  }
+  T* typed = (task->*as)();
+  if (typed == nullptr) {
+    throw std::invalid_argument("stack: task " + std::to_string(id) + " ('" + task->name() +
+                                "') is not " + kind);
+  }
+  return *typed;
+}
+
+}  // namespace
+
+tasks::TargetTask& Stack::target_task(int id) {
+  return checked(*this, id, &tasks::Task::as_target, "a target task");
+}
+tasks::YieldTask& Stack::yield_task(int id) {
+  return checked(*this, id, &tasks::Task::as_yield, "a yield task");
+}
+tasks::PostureTask& Stack::posture_task(int id) {
+  return checked(*this, id, &tasks::Task::as_posture, "a posture task");
+}
+tasks::CartesianLimitsConstraint& Stack::cartesian_limits(int id) {
+  return checked(*this, id, &tasks::Task::as_cartesian_limits, "a Cartesian limits constraint");
+}
+tasks::CartesianHalfSpaceConstraint& Stack::half_spaces(int id) {
+  return checked(*this, id, &tasks::Task::as_half_spaces, "a Cartesian half-space constraint");
 }
 
 int Stack::find_task(std::string_view name) const {

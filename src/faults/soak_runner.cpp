@@ -241,8 +241,8 @@ SoakReport run_soak(const SoakSettings& settings) {
   const int target_id = stack.find_task(kTargetTaskName);
   const int yield_id = stack.find_task(kYieldTaskName);
   const int planes_id = stack.find_task(kUserPlanesName);
-  auto& target_task = static_cast<tasks::TargetTask&>(stack.task(target_id));
-  auto& planes = static_cast<tasks::CartesianHalfSpaceConstraint&>(stack.task(planes_id));
+  tasks::TargetTask& target_task = stack.target_task(target_id);
+  tasks::CartesianHalfSpaceConstraint& planes = stack.half_spaces(planes_id);
   const tasks::CartesianLimits box =
       settings.stack.cartesian.value_or(controller::default_cartesian_limits(model));
   const robot::JointLimits& limits = model.limits();

@@ -35,9 +35,8 @@ controller::Stack make_soak_stack(const robot::RobotModel& model, const Eigen::V
   controller::DefaultStackIds ids;
   controller::Stack stack = controller::make_default_stack(model, options, &ids);
 
-  auto& target = static_cast<tasks::TargetTask&>(stack.task(ids.target));
-  target.reset_target(X_Wt);
-  static_cast<tasks::PostureTask&>(stack.task(ids.posture)).set_reference(q_ref);
+  stack.target_task(ids.target).reset_target(X_Wt);
+  stack.posture_task(ids.posture).set_reference(q_ref);
   if (!settings.hard_limits) {
     // A deliberately broken controller (tests): no limit rows at all (they fade out over the
     // first fade_time of the run).

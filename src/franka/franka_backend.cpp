@@ -114,7 +114,7 @@ scenario::RunResult run_scenario_on_franka(const scenario::Scenario& scenario,
   controller::Controller controller(model, std::move(*made.stack), made.settings);
   tasks::TargetTask* target_task = nullptr;
   for (int id = 0; id < controller.stack().num_tasks(); ++id) {
-    if (auto* t = dynamic_cast<tasks::TargetTask*>(&controller.stack().task(id))) target_task = t;
+    if (auto* t = controller.stack().task(id).as_target()) target_task = t;
   }
 
   TorqueCallback callback(scenario, model, controller, target_task, options, result);

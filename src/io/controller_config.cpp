@@ -1,9 +1,16 @@
 #include <ahqp/controller/cartesian_stiffness.hpp>
 #include <ahqp/controller/default_stack.hpp>
 #include <ahqp/io/controller_config.hpp>
+#include <ahqp/tasks/cartesian_half_space_constraint.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
+#include <ahqp/tasks/cartesian_motion_reduction_task.hpp>
+#include <ahqp/tasks/chain_half_space_constraint.hpp>
 #include <ahqp/tasks/clik_task.hpp>
+#include <ahqp/tasks/joint_displacement_task.hpp>
 #include <ahqp/tasks/joint_limits_constraint.hpp>
+#include <ahqp/tasks/kinematic_loop_constraint.hpp>
+#include <ahqp/tasks/manipulability_task.hpp>
+#include <ahqp/tasks/obstacle_distance_task.hpp>
 #include <ahqp/tasks/posture_task.hpp>
 #include <ahqp/tasks/regularisation_task.hpp>
 #include <ahqp/tasks/target_task.hpp>
@@ -11,6 +18,7 @@
 #include <ahqp/tasks/yield_task.hpp>
 
 #include "../yaml/yaml_reader.hpp"
+#include "supervisor_section.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,171 +32,335 @@ namespace {
 
 using yaml::Reader;
 
-// The type names of the limit constraints (the hard levels) and of the objectives.
-bool is_limit_type(const std::string& type) {
-  return type == "joint_limits" || type == "cartesian_limits" || type == "torque_limits";
+// What a task type's factory reads its keys with: the task's node, its field name ("tasks[2]")
+// and the checks every reader shares (src/yaml/yaml_reader.hpp: FILE:LINE:COL: FIELD: ...).
+struct TaskInput {
+  const Reader& r;
+  const YAML::Node& node;
+  const std::string& field;
+  const std::string& name;
+  const robot::RobotModel& model;
+  double dt;
+
+  std::string at(const char* key) const { return field + "." + key; }
+  bool has(const char* key) const { return static_cast<bool>(node[key]); }
+  int n() const { return model.num_joints(); }
+  /// First-order gains (1/s): K Δt ≤ 1 (bounds::kGainTimesDtMax).
+  double gain_max() const { return bounds::kGainTimesDtMax / dt; }
+  double number(const char* key, double fallback, double min, double max = Reader::kInf) const {
+    return has(key) ? r.number(node[key], at(key), min, max) : fallback;
+  }
+  /// A scale or fraction in (0, 1]: 1 is the robot's own limit, more would loosen it.
+  double fraction(const char* key, double fallback) const {
+    return has(key) ? r.number_above(node[key], at(key), 0.0, bounds::kScaleMax) : fallback;
+  }
+  Eigen::VectorXd vector(const char* key, int size, double min = -Reader::kInf,
+                         double max = Reader::kInf) const {
+    return r.vector(node[key], at(key), size, min, max);
+  }
+  /// 3 or 6 (Cartesian rows: linear only, or linear and angular).
+  int rows(const char* key, int fallback) const {
+    if (!has(key)) return fallback;
+    const double rows = r.number(node[key], at(key));
+    if (rows != 3.0 && rows != 6.0) r.fail(node[key], at(key), "expected 3 or 6");
+    return static_cast<int>(rows);
+  }
+  /// A hard-limit piece cannot be switched off from a file.
+  void piece_on(const char* key) const {
+    if (has(key) && !r.boolean(node[key], at(key))) {
+      r.fail(node[key], at(key),
+             "expected true (a hard limit cannot be switched off by configuration)");
+    }
+  }
+  /// A frame (site or body) of the robot model, by name.
+  int frame(const YAML::Node& value, const std::string& value_field) const {
+    const std::string frame = r.text(value, value_field);
+    const int id = model.find_frame(frame);
+    if (id < 0) {
+      r.fail(value, value_field,
+             "expected a frame (site or body) of the robot model " + model.name() + ", got '" +
+                 frame + "'");
+    }
+    return id;
+  }
+  /// A required non-empty list at `key`.
+  YAML::Node list(const char* key, const char* what) const {
+    const YAML::Node items = r.require(node, key, field, what);
+    if (!items.IsSequence() || items.size() == 0)
+      r.fail(items, at(key), std::string("expected ") + what);
+    return items;
+  }
+  /// Planes nᵀ p ≤ offset: [{normal: [x, y, z], offset: h}, ...]; the normal is scaled to unit
+  /// length (with the offset, the same half-space).
+  std::vector<tasks::HalfSpace> planes(const char* key) const {
+    const YAML::Node items = list(key, "a non-empty list of planes {normal: [x, y, z], offset: m}");
+    std::vector<tasks::HalfSpace> planes;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string item = Reader::index(at(key), i);
+      r.check_keys(items[i], item, {"normal", "offset"});
+      const Eigen::Vector3d normal =
+          r.vector(r.require(items[i], "normal", item, "a normal [x, y, z]"), item + ".normal", 3);
+      const double length = normal.norm();
+      if (!(length > 1e-9))
+        r.fail(items[i]["normal"], item + ".normal", "expected a non-zero vector");
+      tasks::HalfSpace plane;
+      plane.normal = normal / length;
+      plane.offset =
+          r.number(r.require(items[i], "offset", item, "an offset (m)"), item + ".offset") / length;
+      planes.push_back(plane);
+    }
+    return planes;
+  }
+};
+
+// One task type of the configuration: its `type` name, the keys it takes beyond name, type and
+// active, whether it is one of the robot's hard limits (first level, always active), and the
+// factory that reads those keys. A new task type is one entry of task_types().
+struct TaskType {
+  const char* type;
+  std::vector<const char*> keys;
+  bool limit;
+  std::shared_ptr<tasks::Task> (*make)(const TaskInput& in);
+};
+
+const std::vector<TaskType>& task_types() {
+  static const std::vector<TaskType> table = {
+      {"clik",
+       {"K_p"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         tasks::Vector6d K_p = tasks::Vector6d::Constant(10.0);
+         if (in.has("K_p")) K_p = in.vector("K_p", 6, 0.0, in.gain_max());
+         return std::make_shared<tasks::ClikTask>(K_p, in.name);
+       }},
+      {"target",
+       {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         robot::RobotData data(in.model);
+         robot::update(in.model, data, in.model.home(), Eigen::VectorXd::Zero(in.n()));
+         Eigen::Isometry3d X = robot::frame_pose(in.model, data, in.model.tool_frame());
+         if (in.has("position")) X.translation() = in.vector("position", 3);
+         tasks::TargetTaskSettings s;
+         s.K_t = in.number("K_t", s.K_t, 0.0, in.gain_max());
+         s.max_linear_speed = in.number("max_linear_speed", s.max_linear_speed, 0.0);
+         s.max_angular_speed = in.number("max_angular_speed", s.max_angular_speed, 0.0);
+         s.smoothing_time = in.number("smoothing_time", s.smoothing_time, 0.0);
+         s.max_lead = in.number("max_lead", s.max_lead, 0.0);
+         return std::make_shared<tasks::TargetTask>(X, s, in.name);
+       }},
+      {"yield",
+       {"gain"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         return std::make_shared<tasks::YieldTask>(in.number("gain", 5.0, 0.0, in.gain_max()),
+                                                   in.name);
+       }},
+      {"posture",
+       {"gain", "q_ref"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         Eigen::VectorXd q_ref = in.model.home();
+         if (in.has("q_ref")) q_ref = in.vector("q_ref", in.n());
+         return std::make_shared<tasks::PostureTask>(
+             q_ref, in.number("gain", 2.0, 0.0, in.gain_max()), in.name);
+       }},
+      {"regularisation",
+       {"rho", "part", "mode"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const auto part =
+             in.has("part")
+                 ? in.r.choice(in.node["part"], in.at("part"),
+                               {std::pair{"joint_velocity", tasks::RegularisedPart::kJointVelocity},
+                                {"cartesian_velocity", tasks::RegularisedPart::kCartesianVelocity},
+                                {"both", tasks::RegularisedPart::kBoth}})
+                 : tasks::RegularisedPart::kBoth;
+         const auto mode =
+             in.has("mode")
+                 ? in.r.choice(in.node["mode"], in.at("mode"),
+                               {std::pair{"magnitude", tasks::RegularisationMode::kMagnitude},
+                                {"change", tasks::RegularisationMode::kChange}})
+                 : tasks::RegularisationMode::kMagnitude;
+         return std::make_shared<tasks::RegularisationTask>(in.number("rho", 1e-2, 0.0), part, mode,
+                                                            in.name);
+       }},
+      {"joint_limits",
+       {"position", "velocity", "acceleration", "jerk", "braking_fraction", "braking_jerk_fraction",
+        "scale", "tracking_error_max"},
+       true,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         tasks::JointLimitsSettings s;
+         for (const char* piece : {"position", "velocity", "acceleration", "jerk"})
+           in.piece_on(piece);
+         s.braking_fraction = in.fraction("braking_fraction", s.braking_fraction);
+         s.braking_jerk_fraction = in.fraction("braking_jerk_fraction", s.braking_jerk_fraction);
+         s.scale = in.fraction("scale", s.scale);
+         s.tracking_error_max = in.number("tracking_error_max", s.tracking_error_max, 0.0);
+         return std::make_shared<tasks::JointLimitsConstraint>(s, in.name);
+       }},
+      {"cartesian_limits",
+       {"p_min", "p_max", "xdot_max", "xddot_max", "braking_fraction"},
+       true,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const Reader& r = in.r;
+         tasks::CartesianLimits c = controller::default_cartesian_limits(in.model);
+         if (in.has("p_min")) c.p_min = in.vector("p_min", 3);
+         if (in.has("p_max")) c.p_max = in.vector("p_max", 3);
+         // The tool's speed limits of the robot (limits file) are the ceiling of xdot_max.
+         const double v_max = in.model.limits().tool_linear_velocity_max;
+         const double w_max = in.model.limits().tool_angular_velocity_max;
+         if (in.has("xdot_max")) {
+           c.xdot_max = in.vector("xdot_max", 6, 0.0);
+           for (int i = 0; i < 6; ++i) {
+             const double cap = i < 3 ? v_max : w_max;
+             if (cap > 0.0 && c.xdot_max(i) > cap) {
+               r.fail(in.node["xdot_max"][i], in.at("xdot_max") + "[" + std::to_string(i) + "]",
+                      "expected a number <= " + yaml::format_number(cap) + " (the robot's tool " +
+                          (i < 3 ? "linear" : "angular") + " velocity limit), got " +
+                          yaml::format_number(c.xdot_max(i)));
+             }
+           }
+         }
+         if (in.has("xddot_max")) c.xddot_max = in.vector("xddot_max", 6, 0.0);
+         c.braking_fraction = in.fraction("braking_fraction", c.braking_fraction);
+         if ((c.p_min.array() > c.p_max.array()).any()) {
+           r.fail(in.node, in.field, "expected p_min <= p_max componentwise");
+         }
+         return std::make_shared<tasks::CartesianLimitsConstraint>(c, in.name);
+       }},
+      {"torque_limits",
+       {"scale"},
+       true,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         return std::make_shared<tasks::TorqueLimitsConstraint>(in.fraction("scale", 1.0), in.name);
+       }},
+      {"cartesian_half_spaces",
+       {"planes", "decel"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         return std::make_shared<tasks::CartesianHalfSpaceConstraint>(
+             in.planes("planes"), in.number("decel", 6.5, 1e-6), in.name);
+       }},
+      {"chain_half_spaces",
+       {"points", "planes", "gamma"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const YAML::Node items =
+             in.list("points", "a non-empty list of points {frame: name, offset: [x, y, z]}");
+         std::vector<tasks::ChainPoint> points;
+         for (std::size_t i = 0; i < items.size(); ++i) {
+           const std::string item = Reader::index(in.at("points"), i);
+           in.r.check_keys(items[i], item, {"frame", "offset"});
+           tasks::ChainPoint point;
+           point.frame =
+               in.frame(in.r.require(items[i], "frame", item, "a frame name"), item + ".frame");
+           if (items[i]["offset"])
+             point.offset_F = in.r.vector(items[i]["offset"], item + ".offset", 3);
+           points.push_back(point);
+         }
+         const double gamma =
+             in.has("gamma") ? in.r.number_above(in.node["gamma"], in.at("gamma"), 0.0, 1.0) : 0.01;
+         return std::make_shared<tasks::ChainHalfSpaceConstraint>(
+             in.n(), points, in.planes("planes"), gamma, in.name);
+       }},
+      {"cartesian_reduction",
+       {"reduction", "weight"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const auto reduction =
+             in.has("reduction")
+                 ? in.r.choice(in.node["reduction"], in.at("reduction"),
+                               {std::pair{"velocity", tasks::CartesianReduction::kVelocity},
+                                {"acceleration", tasks::CartesianReduction::kAcceleration}})
+                 : tasks::CartesianReduction::kVelocity;
+         return std::make_shared<tasks::CartesianMotionReductionTask>(
+             reduction, in.number("weight", 1.0, 0.0), in.name);
+       }},
+      {"joint_displacement",
+       {"weights"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         Eigen::VectorXd weights = Eigen::VectorXd::Ones(in.n());
+         if (in.has("weights")) weights = in.vector("weights", in.n(), 0.0);
+         return std::make_shared<tasks::JointDisplacementTask>(weights, in.name);
+       }},
+      {"kinematic_loop",
+       {"frames", "rows"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const YAML::Node frames = in.r.require(in.node, "frames", in.field, "two frame names");
+         if (!frames.IsSequence() || frames.size() != 2) {
+           in.r.fail(frames, in.at("frames"), "expected two frame names [frame_1, frame_2]");
+         }
+         const int frame_1 = in.frame(frames[0], in.at("frames") + "[0]");
+         const int frame_2 = in.frame(frames[1], in.at("frames") + "[1]");
+         return std::make_shared<tasks::KinematicLoopConstraint>(in.n(), frame_1, frame_2,
+                                                                 in.rows("rows", 3), in.name);
+       }},
+      {"manipulability",
+       {"gain", "rows"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         return std::make_shared<tasks::ManipulabilityTask>(in.number("gain", 1.0, 0.0),
+                                                            in.rows("rows", 6), in.name);
+       }},
+      {"obstacle_distance",
+       {"obstacles", "safe_distance", "active_distance", "gain"},
+       false,
+       [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
+         const YAML::Node items =
+             in.list("obstacles", "a non-empty list of spheres {centre: [x, y, z], radius: m}");
+         std::vector<tasks::SphereObstacle> obstacles;
+         for (std::size_t i = 0; i < items.size(); ++i) {
+           const std::string item = Reader::index(in.at("obstacles"), i);
+           in.r.check_keys(items[i], item, {"centre", "radius"});
+           tasks::SphereObstacle sphere;
+           sphere.centre = in.r.vector(in.r.require(items[i], "centre", item, "a centre [x, y, z]"),
+                                       item + ".centre", 3);
+           if (items[i]["radius"])
+             sphere.radius = in.r.number(items[i]["radius"], item + ".radius", 0.0);
+           obstacles.push_back(sphere);
+         }
+         const double safe = in.number("safe_distance", 0.05, 0.0);
+         const double active = in.number("active_distance", 0.15, 0.0);
+         if (!(active > safe)) {
+           in.r.fail(in.has("active_distance") ? in.node["active_distance"] : in.node,
+                     in.at("active_distance"),
+                     "expected a distance above safe_distance (" + yaml::format_number(safe) + ")");
+         }
+         return std::make_shared<tasks::ObstacleDistanceTask>(
+             obstacles, safe, active, in.number("gain", 5.0, 0.0, in.gain_max()), in.name);
+       }},
+  };
+  return table;
 }
 
-void read_supervisor(const Reader& r, const YAML::Node& node, controller::SupervisorSettings& s) {
-  r.require_map(node, "supervisor");
-  r.check_keys(node, "supervisor",
-               {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
-                "rest_rate", "offset_limit", "expect_lag"});
-  if (node["enabled"]) s.enabled = r.boolean(node["enabled"], "supervisor.enabled");
-  if (node["expect_lag"]) s.expect_lag = r.boolean(node["expect_lag"], "supervisor.expect_lag");
-  if (node["threshold"]) s.threshold = r.number(node["threshold"], "supervisor.threshold", 0.0);
-  if (node["release"]) s.release = r.number(node["release"], "supervisor.release", 0.0);
-  if (node["dwell_on"]) s.dwell_on = r.number(node["dwell_on"], "supervisor.dwell_on", 0.0);
-  if (node["dwell_off"]) s.dwell_off = r.number(node["dwell_off"], "supervisor.dwell_off", 0.0);
-  for (const auto& [key, value] : {std::pair<const char*, double*>{"offset_time", &s.offset_time},
-                                   {"rest_rate", &s.rest_rate},
-                                   {"offset_limit", &s.offset_limit}}) {
-    if (node[key]) *value = r.number(node[key], std::string("supervisor.") + key, 0.0);
+bool is_limit_type(const std::string& type) {
+  for (const TaskType& t : task_types()) {
+    if (type == t.type) return t.limit;
   }
-  if (!s.valid()) r.fail(node, "supervisor", "expected 0 <= release < threshold");
+  return false;
 }
 
 std::shared_ptr<tasks::Task> read_task(const Reader& r, const YAML::Node& node,
                                        const std::string& field, const std::string& name,
                                        const robot::RobotModel& model, double dt, bool& active,
                                        std::string& type) {
-  const int n = model.num_joints();
   type = r.text(r.require(node, "type", field, "a task type"), field + ".type");
-  const double gain_max = bounds::kGainTimesDtMax / dt;  // first-order gains, 1/s
+  const TaskType* entry = nullptr;
+  std::string types;
+  for (const TaskType& t : task_types()) {
+    if (type == t.type) entry = &t;
+    types += types.empty() ? t.type : std::string(", ") + t.type;
+  }
+  if (entry == nullptr) r.fail(node["type"], field + ".type", "expected one of: " + types);
+  std::vector<const char*> keys{"name", "type", "active"};
+  keys.insert(keys.end(), entry->keys.begin(), entry->keys.end());
+  r.check_keys(node, field, keys, "a " + type + " task");
   active = true;
-  auto common = [&](std::initializer_list<const char*> extra) {
-    std::vector<const char*> keys{"name", "type", "active"};
-    keys.insert(keys.end(), extra.begin(), extra.end());
-    for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
-      bool known = false;
-      std::string list;
-      for (const char* k : keys) {
-        known = known || key == k;
-        list += list.empty() ? k : std::string(", ") + k;
-      }
-      if (!known)
-        r.fail(entry.first, field + "." + key,
-               "unknown key for a " + type + " task (expected one of: " + list + ")");
-    }
-    if (node["active"]) active = r.boolean(node["active"], field + ".active");
-  };
-  auto get = [&](const char* key, double fallback, double min, double max = Reader::kInf) {
-    return node[key] ? r.number(node[key], field + "." + key, min, max) : fallback;
-  };
-  // A scale or fraction in (0, 1]: 1 is the robot's own limit, more would loosen it.
-  auto fraction = [&](const char* key, double fallback) {
-    return node[key] ? r.number_above(node[key], field + "." + key, 0.0, bounds::kScaleMax)
-                     : fallback;
-  };
-  // A hard-limit piece cannot be switched off from a file.
-  auto piece_on = [&](const char* key) {
-    if (node[key] && !r.boolean(node[key], field + "." + key)) {
-      r.fail(node[key], field + "." + key,
-             "expected true (a hard limit cannot be switched off by configuration)");
-    }
-  };
-  if (type == "clik") {
-    common({"K_p"});
-    tasks::Vector6d K_p = tasks::Vector6d::Constant(10.0);
-    if (node["K_p"]) K_p = r.vector(node["K_p"], field + ".K_p", 6, 0.0, gain_max);
-    return std::make_shared<tasks::ClikTask>(K_p, name);
-  }
-  if (type == "target") {
-    common(
-        {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
-    robot::RobotData data(model);
-    robot::update(model, data, model.home(), Eigen::VectorXd::Zero(n));
-    Eigen::Isometry3d X = robot::frame_pose(model, data, model.tool_frame());
-    if (node["position"]) X.translation() = r.vector(node["position"], field + ".position", 3);
-    tasks::TargetTaskSettings s;
-    s.K_t = get("K_t", s.K_t, 0.0, gain_max);
-    s.max_linear_speed = get("max_linear_speed", s.max_linear_speed, 0.0);
-    s.max_angular_speed = get("max_angular_speed", s.max_angular_speed, 0.0);
-    s.smoothing_time = get("smoothing_time", s.smoothing_time, 0.0);
-    s.max_lead = get("max_lead", s.max_lead, 0.0);
-    return std::make_shared<tasks::TargetTask>(X, s, name);
-  }
-  if (type == "yield") {
-    common({"gain"});
-    return std::make_shared<tasks::YieldTask>(get("gain", 5.0, 0.0, gain_max), name);
-  }
-  if (type == "posture") {
-    common({"gain", "q_ref"});
-    Eigen::VectorXd q_ref = model.home();
-    if (node["q_ref"]) q_ref = r.vector(node["q_ref"], field + ".q_ref", n);
-    return std::make_shared<tasks::PostureTask>(q_ref, get("gain", 2.0, 0.0, gain_max), name);
-  }
-  if (type == "regularisation") {
-    common({"rho", "part", "mode"});
-    tasks::RegularisedPart part = tasks::RegularisedPart::kBoth;
-    if (node["part"]) {
-      const std::string p = r.text(node["part"], field + ".part");
-      if (p == "joint_velocity") {
-        part = tasks::RegularisedPart::kJointVelocity;
-      } else if (p == "cartesian_velocity") {
-        part = tasks::RegularisedPart::kCartesianVelocity;
-      } else if (p != "both") {
-        r.fail(node["part"], field + ".part",
-               "expected joint_velocity, cartesian_velocity or both");
-      }
-    }
-    tasks::RegularisationMode mode = tasks::RegularisationMode::kMagnitude;
-    if (node["mode"]) {
-      const std::string m = r.text(node["mode"], field + ".mode");
-      if (m == "change") {
-        mode = tasks::RegularisationMode::kChange;
-      } else if (m != "magnitude") {
-        r.fail(node["mode"], field + ".mode", "expected magnitude or change");
-      }
-    }
-    return std::make_shared<tasks::RegularisationTask>(get("rho", 1e-2, 0.0), part, mode, name);
-  }
-  if (type == "joint_limits") {
-    common({"position", "velocity", "acceleration", "jerk", "braking_fraction",
-            "braking_jerk_fraction", "scale", "tracking_error_max"});
-    tasks::JointLimitsSettings s;
-    for (const char* piece : {"position", "velocity", "acceleration", "jerk"}) piece_on(piece);
-    s.braking_fraction = fraction("braking_fraction", s.braking_fraction);
-    s.braking_jerk_fraction = fraction("braking_jerk_fraction", s.braking_jerk_fraction);
-    s.scale = fraction("scale", s.scale);
-    s.tracking_error_max = get("tracking_error_max", s.tracking_error_max, 0.0);
-    return std::make_shared<tasks::JointLimitsConstraint>(s, name);
-  }
-  if (type == "cartesian_limits") {
-    common({"p_min", "p_max", "xdot_max", "xddot_max", "braking_fraction"});
-    tasks::CartesianLimits c = controller::default_cartesian_limits(model);
-    if (node["p_min"]) c.p_min = r.vector(node["p_min"], field + ".p_min", 3);
-    if (node["p_max"]) c.p_max = r.vector(node["p_max"], field + ".p_max", 3);
-    // The tool's speed limits of the robot (limits file) are the ceiling of xdot_max.
-    const double v_max = model.limits().tool_linear_velocity_max;
-    const double w_max = model.limits().tool_angular_velocity_max;
-    if (node["xdot_max"]) {
-      c.xdot_max = r.vector(node["xdot_max"], field + ".xdot_max", 6, 0.0);
-      for (int i = 0; i < 6; ++i) {
-        const double cap = i < 3 ? v_max : w_max;
-        if (cap > 0.0 && c.xdot_max(i) > cap) {
-          r.fail(node["xdot_max"][i], field + ".xdot_max[" + std::to_string(i) + "]",
-                 "expected a number <= " + yaml::format_number(cap) + " (the robot's tool " +
-                     (i < 3 ? "linear" : "angular") + " velocity limit), got " +
-                     yaml::format_number(c.xdot_max(i)));
-        }
-      }
-    }
-    if (node["xddot_max"]) c.xddot_max = r.vector(node["xddot_max"], field + ".xddot_max", 6, 0.0);
-    c.braking_fraction = fraction("braking_fraction", c.braking_fraction);
-    if ((c.p_min.array() > c.p_max.array()).any()) {
-      r.fail(node, field, "expected p_min <= p_max componentwise");
-    }
-    return std::make_shared<tasks::CartesianLimitsConstraint>(c, name);
-  }
-  if (type == "torque_limits") {
-    common({"scale"});
-    return std::make_shared<tasks::TorqueLimitsConstraint>(fraction("scale", 1.0), name);
-  }
-  r.fail(node["type"], field + ".type",
-         "expected one of: clik, target, yield, posture, regularisation, joint_limits, "
-         "cartesian_limits, torque_limits");
+  if (node["active"]) active = r.boolean(node["active"], field + ".active");
+  return entry->make(TaskInput{r, node, field, name, model, dt});
 }
 
 }  // namespace
@@ -297,7 +469,8 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
       settings.K_qd = r.vector(gains["K_qd"], "gains.K_qd", n, 0.0, bounds::kJointDampingMax);
     }
   }
-  if (root["supervisor"]) read_supervisor(r, root["supervisor"], settings.supervisor);
+  if (root["supervisor"])
+    detail::read_supervisor(r, root["supervisor"], "supervisor", settings.supervisor);
 
   if (!root["tasks"] && !root["levels"]) {
     controller::DefaultStackOptions options;
@@ -395,6 +568,30 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
 }
 
 }  // namespace
+
+void detail::read_supervisor(const Reader& r, const YAML::Node& node, const std::string& field,
+                             controller::SupervisorSettings& s) {
+  r.check_keys(
+      node, field,
+      {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time", "rest_rate",
+       "offset_limit", "expect_lag", "identify_time", "identify_tau", "identify_limit"});
+  const auto at = [&](const char* key) { return field + "." + key; };
+  if (node["enabled"]) s.enabled = r.boolean(node["enabled"], at("enabled"));
+  if (node["expect_lag"]) s.expect_lag = r.boolean(node["expect_lag"], at("expect_lag"));
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"threshold", &s.threshold},
+                                   {"release", &s.release},
+                                   {"dwell_on", &s.dwell_on},
+                                   {"dwell_off", &s.dwell_off},
+                                   {"offset_time", &s.offset_time},
+                                   {"rest_rate", &s.rest_rate},
+                                   {"offset_limit", &s.offset_limit},
+                                   {"identify_time", &s.identify_time},
+                                   {"identify_tau", &s.identify_tau},
+                                   {"identify_limit", &s.identify_limit}}) {
+    if (node[key]) *value = r.number(node[key], at(key), 0.0);
+  }
+  if (!s.valid()) r.fail(node, field, "expected 0 <= release < threshold");
+}
 
 ControllerConfig parse_controller_config(const std::string& yaml, const std::string& source,
                                          const robot::RobotModel& model) {

@@ -2,6 +2,7 @@
 #include <ahqp/robot/limits_file.hpp>
 #include <ahqp/scenario/scenario_file.hpp>
 
+#include "../io/supervisor_section.hpp"
 #include "../yaml/yaml_reader.hpp"
 
 #include <cmath>
@@ -293,30 +294,9 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
     c.measurement_filter_time =
         r.number(node["measurement_filter_time"], "controller.measurement_filter_time", 0.0, 1.0);
   }
+  // The controller configuration's own supervisor reader (one set of keys and checks).
   if (const YAML::Node sup = node["supervisor"]) {
-    r.expect_map(sup, "controller.supervisor",
-                 {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
-                  "rest_rate", "offset_limit", "identify_time", "identify_tau", "identify_limit"});
-    controller::SupervisorSettings& v = c.supervisor;
-    if (sup["enabled"]) v.enabled = r.boolean(sup["enabled"], "controller.supervisor.enabled");
-    if (sup["threshold"])
-      v.threshold = r.number(sup["threshold"], "controller.supervisor.threshold", 0.0);
-    if (sup["release"]) v.release = r.number(sup["release"], "controller.supervisor.release", 0.0);
-    if (sup["dwell_on"])
-      v.dwell_on = r.number(sup["dwell_on"], "controller.supervisor.dwell_on", 0.0);
-    if (sup["dwell_off"])
-      v.dwell_off = r.number(sup["dwell_off"], "controller.supervisor.dwell_off", 0.0);
-    for (const auto& [key, value] : {std::pair{"offset_time", &v.offset_time},
-                                     {"rest_rate", &v.rest_rate},
-                                     {"offset_limit", &v.offset_limit},
-                                     {"identify_time", &v.identify_time},
-                                     {"identify_tau", &v.identify_tau},
-                                     {"identify_limit", &v.identify_limit}}) {
-      if (sup[key]) *value = r.number(sup[key], std::string("controller.supervisor.") + key, 0.0);
-    }
-    if (!(v.release < v.threshold)) {
-      r.fail(sup, "controller.supervisor", "release must be below threshold");
-    }
+    io::detail::read_supervisor(r, sup, "controller.supervisor", c.supervisor);
   }
 }
 

@@ -199,14 +199,12 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   }();
   if (options.baseline) made.settings.supervisor.enabled = false;
   controller::Controller controller(model, std::move(*made.stack), made.settings);
-  const int target_id = [&] {
-    for (int id = 0; id < controller.stack().num_tasks(); ++id) {
-      if (dynamic_cast<tasks::TargetTask*>(&controller.stack().task(id))) return id;
-    }
+  const std::vector<int> target_ids = controller.stack().ids_of(&tasks::Task::as_target);
+  if (target_ids.empty()) {
     throw std::runtime_error(scenario.file.string() +
                              ": the controller's stack has no target task");
-  }();
-  auto& target_task = static_cast<tasks::TargetTask&>(controller.stack().task(target_id));
+  }
+  tasks::TargetTask& target_task = controller.stack().target_task(target_ids.front());
 
   std::optional<sim::HumanHand> hand;
   if (scenario.human) hand.emplace(*scenario.human);

@@ -41,9 +41,9 @@ ScenarioController make_scenario_controller(const Scenario& scenario,
   made.settings.dt = dt;
   controller::Stack& stack = *made.stack;
   for (int id = 0; id < stack.num_tasks(); ++id) {
-    if (auto* target = dynamic_cast<tasks::TargetTask*>(&stack.task(id))) {
+    if (auto* target = stack.task(id).as_target()) {
       target->reset_target(X_Wt);
-    } else if (auto* posture = dynamic_cast<tasks::PostureTask*>(&stack.task(id))) {
+    } else if (auto* posture = stack.task(id).as_posture()) {
       if (posture->reference().size() == q_ref.size()) posture->set_reference(q_ref);
     }
   }

@@ -26,6 +26,12 @@ target_link_libraries(test_controller_config PRIVATE ahqp::io ahqp::controller G
 target_compile_definitions(test_controller_config PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 gtest_discover_tests(test_controller_config)
 
+# Issue 13.3: every task type from YAML against the same task in code; the checked task queries.
+add_executable(test_controller_task_types test_task_types.cpp)
+target_link_libraries(test_controller_task_types PRIVATE ahqp::io ahqp::controller GTest::gtest_main)
+target_compile_definitions(test_controller_task_types PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_controller_task_types)
+
 # The example program is built with the project and run as a test, on both robot folders.
 if(TARGET example_reach_and_yield)
   add_test(NAME example_reach_and_yield

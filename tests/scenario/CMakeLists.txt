@@ -9,7 +9,7 @@ set(_scenario_test_definitions AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}"
     AHQP_SCENARIO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_executable(test_scenario_file test_scenario_file.cpp)
-target_link_libraries(test_scenario_file PRIVATE ahqp::scenario GTest::gtest_main)
+target_link_libraries(test_scenario_file PRIVATE ahqp::scenario ahqp::io GTest::gtest_main)
 target_compile_definitions(test_scenario_file PRIVATE ${_scenario_test_definitions})
 gtest_discover_tests(test_scenario_file)
 

@@ -2,6 +2,9 @@
 // and the line of the offending entry; the shipped scenarios parse.
 #include <ahqp/scenario/scenario_file.hpp>
 
+#include <ahqp/io/controller_config.hpp>
+#include <ahqp/robot/robot_model.hpp>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -93,6 +96,27 @@ outputs:
   ASSERT_EQ(s.snapshots.size(), 1u);
   EXPECT_EQ(s.snapshots[0].name, "a");
   EXPECT_TRUE(fs::exists(s.plant.scene_file));
+}
+
+TEST(ScenarioFile, TheSupervisorSectionIsTheControllerConfigurationsReader) {
+  // Issue 13.3: controller.supervisor takes the controller configuration's keys (expect_lag was
+  // refused here before) with its checks and wording, and the configuration the scenario's
+  // (identify_*).
+  const ahqp::scenario::Scenario s = load_scenario(write_scenario(
+      "supervisor",
+      header() + "controller:\n  supervisor: {expect_lag: false, identify_time: 0.3}\n"));
+  EXPECT_FALSE(s.controller.supervisor.expect_lag);
+  EXPECT_DOUBLE_EQ(s.controller.supervisor.identify_time, 0.3);
+  const ahqp::io::ControllerConfig config = ahqp::io::parse_controller_config(
+      "supervisor: {identify_time: 0.3, identify_limit: 0.2}\n", "c.yaml",
+      ahqp::robot::RobotModel::load(kSource / "models/panda"));
+  EXPECT_DOUBLE_EQ(config.settings.supervisor.identify_limit, 0.2);
+  const std::string message = error_of(
+      "release", header() + "controller:\n  supervisor: {threshold: 0.01, release: 0.02}\n");
+  EXPECT_NE(message.find("release.yaml:8:15: controller.supervisor: expected 0 <= release < "
+                         "threshold"),
+            std::string::npos)
+      << message;
 }
 
 TEST(ScenarioFile, UnknownKeyNamesFileLineAndKey) {

@@ -168,7 +168,9 @@ class Controller {
   robot::PayloadError set_payload(const robot::Payload& payload, double ramp_time = 0.0);
 
   /// The tasks the supervisor fades out in the free behaviour (default: every TargetTask in the
-  /// stack) and the one it fades in (default: the stack's YieldTask, if any). Setup only.
+  /// stack) and the one it fades in (default: the stack's YieldTask, if any; -1: none). Setup
+  /// only. Throws std::invalid_argument naming the id when an id is not a task of that kind
+  /// (Stack::target_task(), Stack::yield_task()); nothing changes then.
   void set_supervised_tasks(std::vector<int> target_tasks, int yield_task);
 
   const ControllerData& data() const { return data_; }
@@ -244,8 +246,11 @@ class Controller {
   long placement_changes_seen_ = 0;
   int frame_;
   std::vector<int> target_tasks_;
+  std::vector<tasks::TargetTask*> targets_;  // the same tasks, checked (set_supervised_tasks)
   int yield_task_ = -1;
-  std::vector<int> box_tasks_;  // CartesianLimitsConstraint tasks (x_d anchored into their box)
+  tasks::YieldTask* yield_ = nullptr;
+  // The Cartesian limits constraints (x_d anchored into their box at reset).
+  std::vector<const tasks::CartesianLimitsConstraint*> boxes_;
   ControllerData data_;
   Eigen::Isometry3d X_Wd_classical_ = Eigen::Isometry3d::Identity();
   tasks::Vector6d xdot_d_classical_ = tasks::Vector6d::Zero();

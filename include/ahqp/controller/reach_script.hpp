@@ -29,6 +29,7 @@ class ReachScript {
   const robot::RobotModel& model_;
   std::unique_ptr<Controller> controller_;
   DefaultStackIds ids_;
+  tasks::TargetTask* target_ = nullptr;  // the stack's target task (augmented layout)
   Eigen::Isometry3d X_first_, X_second_;
   Eigen::Isometry3d X_reference_;  // classical layout: the externally planned x_d
   Eigen::VectorXd q_, dq_, q_measured_, push_;

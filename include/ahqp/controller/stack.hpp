@@ -100,6 +100,28 @@ class Stack {
   const std::string& level_name(int level) const { return level_names_[level_index(level)]; }
   tasks::Task& task(int id) { return *tasks_[task_index(id)]; }
   const tasks::Task& task(int id) const { return *tasks_[task_index(id)]; }
+  /// A checked task(): nullptr when no task has this id.
+  tasks::Task* find(int id) { return valid_task(id) ? tasks_[task_index(id)].get() : nullptr; }
+  const tasks::Task* find(int id) const {
+    return valid_task(id) ? tasks_[task_index(id)].get() : nullptr;
+  }
+  /// The task `id` as the kind the controller and scenarios act on (Task::as_target() and the
+  /// others). Throws std::invalid_argument naming the id, the task and what it is when `id` names
+  /// no task or a task of another kind. Setup: keep the reference, do not look it up per tick.
+  tasks::TargetTask& target_task(int id);
+  tasks::YieldTask& yield_task(int id);
+  tasks::PostureTask& posture_task(int id);
+  tasks::CartesianLimitsConstraint& cartesian_limits(int id);
+  tasks::CartesianHalfSpaceConstraint& half_spaces(int id);
+  /// Ids of every task of one kind, in id order, e.g. ids_of(&tasks::Task::as_target). Setup.
+  template <class T>
+  std::vector<int> ids_of(T* (tasks::Task::*as)()) const {
+    std::vector<int> ids;
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+      if (((*tasks_[k]).*as)() != nullptr) ids.push_back(static_cast<int>(k));
+    }
+    return ids;
+  }
   const Placement& placement(int id) const { return current_[task_index(id)]; }
   const Placement& requested_placement(int id) const { return requested_[task_index(id)]; }
   double fade_time() const { return fade_time_; }

@@ -18,6 +18,8 @@ struct HalfSpace {
 /// braking() as in velocity_interval.hpp with deceleration `decel`. 0 rows when classical.
 class CartesianHalfSpaceConstraint final : public Task {
  public:
+  using Task::as_half_spaces;  // and its const form
+  CartesianHalfSpaceConstraint* as_half_spaces() override { return this; }
   explicit CartesianHalfSpaceConstraint(std::vector<HalfSpace> planes, double decel = 6.5,
                                         std::string name = "cartesian_half_spaces");
 

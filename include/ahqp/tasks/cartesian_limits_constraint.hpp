@@ -29,6 +29,8 @@ struct CartesianLimits {
 /// rows in the classical layout.
 class CartesianLimitsConstraint final : public Task {
  public:
+  using Task::as_cartesian_limits;  // and its const form
+  CartesianLimitsConstraint* as_cartesian_limits() override { return this; }
   explicit CartesianLimitsConstraint(const CartesianLimits& limits = {},
                                      std::string name = "cartesian_limits")
       : Task(std::move(name)), limits_(limits) {}

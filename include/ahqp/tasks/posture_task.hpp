@@ -8,6 +8,8 @@ namespace ahqp::tasks {
 /// [I Δt  0] χ = K Δt (q_ref − q_a), n rows, q_a the measured q. The literal (13) is K = 1/Δt.
 class PostureTask final : public Task {
  public:
+  using Task::as_posture;  // and its const form
+  PostureTask* as_posture() override { return this; }
   PostureTask(const Eigen::VectorXd& q_ref, double gain = 2.0, std::string name = "posture")
       : Task(std::move(name)), q_ref_(q_ref), gain_(gain) {}
 

@@ -29,6 +29,8 @@ struct TargetTaskSettings {
 /// x_a beyond max_lead. The orientation rows (m = 6) use the rotation vector of R_t R_dᵀ.
 class TargetTask final : public Task {
  public:
+  using Task::as_target;  // and its const form
+  TargetTask* as_target() override { return this; }
   explicit TargetTask(const Eigen::Isometry3d& X_Wt = Eigen::Isometry3d::Identity(),
                       const TargetTaskSettings& settings = {}, std::string name = "target");
 

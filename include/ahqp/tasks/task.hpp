@@ -11,6 +11,12 @@
 
 namespace ahqp::tasks {
 
+class TargetTask;
+class YieldTask;
+class PostureTask;
+class CartesianLimitsConstraint;
+class CartesianHalfSpaceConstraint;
+
 /// How many rows of each kind a task writes. Fixed once the layout is known.
 struct RowCounts {
   int equalities = 0;    ///< rows of A χ = b
@@ -60,6 +66,26 @@ class Task {
   /// Writes this tick's rows. A pure function of the context and the parameters (it may be called
   /// twice per tick during a transition). Never allocates, throws or prints.
   virtual void write(const TickContext& context, TaskRows& rows) const = 0;
+
+  // ---- capabilities: the tasks the controller, the supervisor and scenarios act on ----
+  /// This task as the kind the controller acts on, or nullptr when it is another kind. Each is
+  /// overridden by its own class only (TargetTask::as_target() returns itself), so that finding
+  /// "the target task" of a stack is a checked query, not a cast on an id
+  /// (controller::Stack::target_task() and the others throw for a wrong id).
+  virtual TargetTask* as_target() { return nullptr; }
+  virtual YieldTask* as_yield() { return nullptr; }
+  virtual PostureTask* as_posture() { return nullptr; }
+  virtual CartesianLimitsConstraint* as_cartesian_limits() { return nullptr; }
+  virtual CartesianHalfSpaceConstraint* as_half_spaces() { return nullptr; }
+  const TargetTask* as_target() const { return const_cast<Task*>(this)->as_target(); }
+  const YieldTask* as_yield() const { return const_cast<Task*>(this)->as_yield(); }
+  const PostureTask* as_posture() const { return const_cast<Task*>(this)->as_posture(); }
+  const CartesianLimitsConstraint* as_cartesian_limits() const {
+    return const_cast<Task*>(this)->as_cartesian_limits();
+  }
+  const CartesianHalfSpaceConstraint* as_half_spaces() const {
+    return const_cast<Task*>(this)->as_half_spaces();
+  }
 
  private:
   std::string name_;

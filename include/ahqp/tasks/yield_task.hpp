@@ -16,6 +16,8 @@ namespace ahqp::tasks {
 /// swaps the target task for this one (docs/controller.md).
 class YieldTask final : public Task {
  public:
+  using Task::as_yield;  // and its const form
+  YieldTask* as_yield() override { return this; }
   explicit YieldTask(double K_y = 5.0, std::string name = "yield")
       : Task(std::move(name)), K_y_(K_y) {}
 
