@@ -23,6 +23,8 @@ struct HalfSpace {
 /// between them) it drove x_d into a limit cycle of ±0.8 m/s (soak, issue 11).
 class CartesianHalfSpaceConstraint final : public Task {
  public:
+  using Task::as_half_spaces;  // and its const form
+  CartesianHalfSpaceConstraint* as_half_spaces() override { return this; }
   explicit CartesianHalfSpaceConstraint(std::vector<HalfSpace> planes, double decel = 6.5,
                                         std::string name = "cartesian_half_spaces");
 
