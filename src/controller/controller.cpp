@@ -167,6 +167,8 @@ void Controller::set_supervised_tasks(std::vector<int> target_tasks, int yield_t
   if (auto* yield =
           yield_task_ >= 0 ? dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)) : nullptr) {
     yield->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
+    // The admittance of the free behaviour reads the wrench the joint springs hold (issue 12.1).
+    yield->set_joint_gains(settings_.K_qp, settings_.K_qd);
   }
 }
 
@@ -531,8 +533,10 @@ void Controller::switch_behaviour(Behaviour to) {
   if (yield_task_ >= 0) {
     if (to == Behaviour::kFree) {
       // q_d relaxes onto q less the static offset: the joints keep carrying the unmodelled load.
-      if (auto* yield = dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_)))
+      if (auto* yield = dynamic_cast<tasks::YieldTask*>(&stack_.task(yield_task_))) {
         yield->set_offset(supervisor_.offset());
+        yield->set_joint_gains(settings_.K_qp, settings_.K_qd);  // the gains in use now
+      }
       stack_.activate(yield_task_);
     } else {
       stack_.deactivate(yield_task_);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace ahqp::scenario {
@@ -216,10 +217,11 @@ void read_plant(const Reader& r, const YAML::Node& node, Scenario& s) {
 }
 
 void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
-  r.expect_map(node, "controller",
-               {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation",
-                "yield_gain", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
-                "torque_limits_scale", "supervisor", "measurement_filter_time"});
+  r.expect_map(
+      node, "controller",
+      {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation", "yield_gain",
+       "yield", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
+       "torque_limits_scale", "supervisor", "measurement_filter_time"});
   ControllerSection& c = s.controller;
   if (node["m"]) {
     const double m = r.number(node["m"], "controller.m");
@@ -262,6 +264,27 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
   }
   if (node["yield_gain"])
     c.yield_gain = r.number(node["yield_gain"], "controller.yield_gain", 0.0, kGainMax);
+  if (const YAML::Node y = node["yield"]) {
+    r.expect_map(
+        y, "controller.yield",
+        {"cartesian", "damping", "knee_force", "knee_speed", "angular_damping", "knee_moment",
+         "knee_angular_speed", "max_speed", "max_angular_speed", "filter_time"});
+    tasks::YieldSettings& v = c.yield;
+    if (y["cartesian"]) v.cartesian = r.boolean(y["cartesian"], "controller.yield.cartesian");
+    for (const auto& [key, value, above] : {std::tuple{"damping", &v.damping, true},
+                                            {"knee_force", &v.knee_force, false},
+                                            {"knee_speed", &v.knee_speed, false},
+                                            {"angular_damping", &v.angular_damping, true},
+                                            {"knee_moment", &v.knee_moment, false},
+                                            {"knee_angular_speed", &v.knee_angular_speed, false},
+                                            {"max_speed", &v.max_speed, true},
+                                            {"max_angular_speed", &v.max_angular_speed, true},
+                                            {"filter_time", &v.filter_time, false}}) {
+      if (!y[key]) continue;
+      const std::string field = std::string("controller.yield.") + key;
+      *value = above ? r.number_above(y[key], field, 0.0) : r.number(y[key], field, 0.0);
+    }
+  }
   if (node["fade_time"])
     c.fade_time = r.number(node["fade_time"], "controller.fade_time", 0.0, 10.0);
   if (const YAML::Node box = node["box"]) {
@@ -323,7 +346,7 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
 void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {
   r.expect_map(node, "human",
                {"grasp_time", "release_time", "stiffness", "damping", "force_limit", "relative",
-                "interpolation", "waypoints"});
+                "interpolation", "waypoints", "model", "max_lag", "relax_time"});
   sim::HumanHandSettings h;
   if (!node["grasp_time"]) r.fail(node, "human", "needs 'grasp_time'");
   h.grasp_time = r.number(node["grasp_time"], "human.grasp_time", 0.0);
@@ -337,6 +360,21 @@ void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {
     h.interpolation = r.choice<sim::HandInterpolation>(
         node["interpolation"], "human.interpolation",
         {{"smooth", sim::HandInterpolation::kSmooth}, {"linear", sim::HandInterpolation::kLinear}});
+  }
+  if (node["model"]) {
+    h.model = r.choice<sim::HandModel>(
+        node["model"], "human.model",
+        {{"spring", sim::HandModel::kSpring}, {"easing", sim::HandModel::kEasing}});
+  }
+  if (node["max_lag"]) h.max_lag = r.number_above(node["max_lag"], "human.max_lag", 0.0);
+  if (node["relax_time"])
+    h.relax_time = r.number_above(node["relax_time"], "human.relax_time", 0.0);
+  if (h.model != sim::HandModel::kEasing) {
+    for (const char* key : {"max_lag", "relax_time"}) {
+      if (node[key]) {
+        r.fail(node[key], std::string("human.") + key, "applies to 'model: easing' only");
+      }
+    }
   }
   const YAML::Node points = node["waypoints"];
   if (!points || !points.IsSequence() || points.size() == 0) {

@@ -464,6 +464,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (record)
     result.log.samples.resize(static_cast<std::size_t>((ticks_run + stride - 1) / stride));
   result.ticks_run = ticks_run;
+  if (hand) result.hand_path_end_t = hand->path_end_time();
   result.limit_report = checker.finish();
   if (writer) {
     try {

@@ -3,6 +3,7 @@
 #include <ahqp/scenario/scenario_stack.hpp>
 #include <ahqp/tasks/posture_task.hpp>
 #include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/yield_task.hpp>
 
 #include <stdexcept>
 
@@ -45,6 +46,8 @@ ScenarioController make_scenario_controller(const Scenario& scenario,
       target->reset_target(X_Wt);
     } else if (auto* posture = dynamic_cast<tasks::PostureTask*>(&stack.task(id))) {
       if (posture->reference().size() == q_ref.size()) posture->set_reference(q_ref);
+    } else if (auto* yield = dynamic_cast<tasks::YieldTask*>(&stack.task(id))) {
+      if (scenario.controller_config.empty()) yield->set_settings(scenario.controller.yield);
     }
   }
   return made;

@@ -1,5 +1,6 @@
 #include <ahqp/sim/human_hand.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -34,6 +35,11 @@ std::string HumanHandSettings::validate() const {
         << grasp_time << ")";
   } else if (!(force_limit >= 0.0)) {
     out << "HumanHandSettings.force_limit: " << force_limit << ", expected >= 0 N";
+  } else if (!(max_lag > 0.0) || !std::isfinite(max_lag)) {
+    out << "HumanHandSettings.max_lag: " << max_lag << ", expected a finite lag > 0 m";
+  } else if (!(relax_time > 0.0)) {
+    out << "HumanHandSettings.relax_time: " << relax_time
+        << ", expected a time constant > 0 s (inf: no relaxation)";
   }
   return out.str();
 }
@@ -46,6 +52,11 @@ HumanHand::HumanHand(HumanHandSettings settings) : settings_(std::move(settings)
 void HumanHand::reset() {
   origin_.setZero();
   origin_latched_ = false;
+  path_end_time_ = -1.0;
+  path_time_ = 0.0;
+  last_t_ = 0.0;
+  relax_offset_.setZero();
+  set_point_velocity_.setZero();
 }
 
 bool HumanHand::grasping(double t) const {
@@ -80,14 +91,43 @@ void HumanHand::path(double t, Eigen::Vector3d& p, Eigen::Vector3d& v) const {
 
 Eigen::Vector3d HumanHand::hand_position(double t) const {
   Eigen::Vector3d p, v;
-  path(t, p, v);
+  const bool easing = settings_.model == HandModel::kEasing;
+  path(easing ? path_time_ : t, p, v);
+  if (easing) p += relax_offset_;
   return settings_.relative_to_grasp ? Eigen::Vector3d(origin_ + p) : p;
 }
 
 Eigen::Vector3d HumanHand::hand_velocity(double t) const {
+  if (settings_.model == HandModel::kEasing) return set_point_velocity_;
   Eigen::Vector3d p, v;
   path(t, p, v);
   return v;
+}
+
+void HumanHand::advance_easing(double t, const Eigen::Vector3d& p) {
+  const double dt = std::max(0.0, t - last_t_);
+  last_t_ = t;
+  const double end = settings_.waypoints.back().t;
+  // The person advances along the path as fast as the tool keeps up: at a lag of max_lag they
+  // wait for the robot, with the tool on the set point they go at the path's own pace.
+  const Eigen::Vector3d lag = hand_position(t) - p;
+  const double rate = std::clamp(1.0 - lag.norm() / settings_.max_lag, 0.0, 1.0);
+  Eigen::Vector3d path_p, path_v;
+  if (path_time_ < end) {
+    path_time_ = std::min(end, path_time_ + rate * dt);
+    path(path_time_, path_p, path_v);
+    set_point_velocity_ = rate * path_v;
+    if (path_time_ >= end) path_end_time_ = t;
+    return;
+  }
+  if (path_end_time_ < 0.0) path_end_time_ = t;
+  // Done: the set point follows the tool (the person eases off once the tool is there).
+  const Eigen::Vector3d before = relax_offset_;
+  if (std::isfinite(settings_.relax_time)) {
+    relax_offset_ -= (1.0 - std::exp(-dt / settings_.relax_time)) * lag;
+  }
+  set_point_velocity_ =
+      dt > 0.0 ? Eigen::Vector3d((relax_offset_ - before) / dt) : Eigen::Vector3d::Zero();
 }
 
 Eigen::Vector3d HumanHand::force(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
@@ -99,6 +139,15 @@ Eigen::Vector3d HumanHand::force(double t, const Eigen::Vector3d& p, const Eigen
     path(t, path_p, path_v);
     origin_ = p - path_p;
     origin_latched_ = true;
+    path_time_ = t;
+    last_t_ = t;
+    relax_offset_.setZero();
+    set_point_velocity_.setZero();
+  }
+  if (settings_.model == HandModel::kEasing) {
+    advance_easing(t, p);
+  } else if (path_end_time_ < 0.0 && t >= settings_.waypoints.back().t) {
+    path_end_time_ = std::max(settings_.waypoints.back().t, settings_.grasp_time);
   }
   Eigen::Vector3d f =
       settings_.stiffness * (hand_position(t) - p) - settings_.damping * (v - hand_velocity(t));

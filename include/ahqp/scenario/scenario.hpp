@@ -9,6 +9,7 @@
 #include <ahqp/sim/plant_settings.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
 #include <ahqp/tasks/target_task.hpp>
+#include <ahqp/tasks/yield_task.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -45,6 +46,7 @@ struct ControllerSection {
   double posture_gain = 2.0;         ///< gain of (13), 1/s; 0 leaves the posture task out
   double regularisation = 1e-3;      ///< ρ of (11)
   double yield_gain = 5.0;           ///< K_y of the yield task (free behaviour); 0 leaves it out
+  tasks::YieldSettings yield;        ///< the free behaviour's admittance (controller.yield)
   double fade_time = 0.5;            ///< s, task transitions
   tasks::CartesianLimits cartesian;  ///< the box on x_d, ẋ_d and ẍ_d limits
   double joint_limits_scale = 1.0;   ///< factor on q̇, q̈, q⃛ limits in the hard level

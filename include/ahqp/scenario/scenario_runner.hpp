@@ -128,6 +128,8 @@ struct RunResult {
     double t_applied = -1.0;
   };
   std::vector<AppliedEvent> target_events;
+  /// When the person's path was completed (sim::HumanHand::path_end_time; -1: never or no hand).
+  double hand_path_end_t = -1.0;
 };
 
 /// Runs the scenario for its duration. Throws std::runtime_error (naming the file) when the model,

@@ -22,6 +22,18 @@ enum class HandInterpolation {
   kSmooth,  ///< minimum-jerk quintic on each segment: zero velocity and acceleration at waypoints
 };
 
+/// How the person behaves (docs/simulation.md, "Human interaction model").
+enum class HandModel {
+  /// Open loop: the hand follows its scripted path whatever the robot does, and the spring-damper
+  /// between hand and tool pulls as hard as the lag asks (up to force_limit).
+  kSpring,
+  /// A person who eases off: the hand advances along its path only as fast as the tool keeps up
+  /// (rate 1 − lag / max_lag, clamped to [0, 1]: at a lag of max_lag the person waits), and once
+  /// the path is done the hand's set point follows the tool with time constant relax_time (the
+  /// person stops pushing once the tool is there).
+  kEasing,
+};
+
 /// Defaults: docs/simulation.md, "Human interaction model".
 struct HumanHandSettings {
   /// Times strictly increasing; before the first and after the last the hand rests there.
@@ -39,6 +51,12 @@ struct HumanHandSettings {
   double release_time = std::numeric_limits<double>::infinity();
   /// Largest force norm the person exerts, N (the force is scaled down to it).
   double force_limit = 60.0;
+  HandModel model = HandModel::kSpring;
+  /// kEasing: the lag (m, set point to tool) at which the person stops advancing along the path.
+  double max_lag = 0.05;
+  /// kEasing: after the path's last waypoint, the set point follows the tool with this time
+  /// constant (s; infinity: the person keeps holding the last waypoint).
+  double relax_time = 1.0;
 
   /// The first problem found, naming the field; empty when valid.
   std::string validate() const;
@@ -61,17 +79,33 @@ class HumanHand {
   /// the grasp. The first call at or after the grasp time latches the origin of relative paths.
   Eigen::Vector3d force(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
 
-  /// The scripted hand position and velocity at t (W; relative paths need the latched origin).
+  /// The hand's set point and its velocity at t (W; relative paths need the latched origin). For
+  /// kSpring the scripted path at t; for kEasing the set point of the last force() call (t is
+  /// not used: the set point depends on how the robot followed).
   Eigen::Vector3d hand_position(double t) const;
   Eigen::Vector3d hand_velocity(double t) const;
+
+  /// When the person's path was completed (s): the last waypoint's time for kSpring once a
+  /// force() call has reached it, the time the eased path reached it for kEasing; negative
+  /// while it has not been (or outside a grasp).
+  double path_end_time() const { return path_end_time_; }
 
  private:
   /// Offset (or position) along the path and its time derivative.
   void path(double t, Eigen::Vector3d& p, Eigen::Vector3d& v) const;
+  /// kEasing: advances the path time and the relaxation to time t with the tool at p.
+  void advance_easing(double t, const Eigen::Vector3d& p);
 
   HumanHandSettings settings_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   bool origin_latched_ = false;
+  double path_end_time_ = -1.0;
+  // kEasing state: the path time reached, the time of the last call, the relaxation offset of the
+  // set point from the path, and the set point's velocity.
+  double path_time_ = 0.0;
+  double last_t_ = 0.0;
+  Eigen::Vector3d relax_offset_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d set_point_velocity_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace ahqp::sim
