@@ -169,7 +169,11 @@ void Controller::set_supervised_tasks(std::vector<int> target_tasks, int yield_t
   yield_task_ = yield_task;
   yield_ = yield;
   // Sized here, so that handing it the supervisor's offset at a switch does not allocate.
-  if (yield_ != nullptr) yield_->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
+  if (yield_ != nullptr) {
+    yield_->set_offset(Eigen::VectorXd::Zero(model_.num_joints()));
+    // The admittance of the free behaviour reads the wrench the joint springs hold (issue 12.1).
+    yield_->set_joint_gains(settings_.K_qp, settings_.K_qd);
+  }
 }
 
 const solver::HlspProblem& Controller::problem() const {
@@ -551,6 +555,7 @@ void Controller::switch_behaviour(Behaviour to) {
     if (to == Behaviour::kFree) {
       // q_d relaxes onto q less the static offset: the joints keep carrying the unmodelled load.
       yield_->set_offset(supervisor_.offset());
+      yield_->set_joint_gains(settings_.K_qp, settings_.K_qd);  // the gains in use now
       stack_.activate(yield_task_);
     } else {
       stack_.deactivate(yield_task_);
