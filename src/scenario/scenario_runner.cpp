@@ -1,8 +1,8 @@
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/robot/robot_model.hpp>
 #include <ahqp/scenario/scenario_runner.hpp>
-#include <ahqp/scenario/scene_setup.hpp>
 #include <ahqp/scenario/scenario_stack.hpp>
+#include <ahqp/scenario/scene_setup.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/mujoco_plant.hpp>
