@@ -593,6 +593,118 @@ void detail::read_supervisor(const Reader& r, const YAML::Node& node, const std:
   if (!s.valid()) r.fail(node, field, "expected 0 <= release < threshold");
 }
 
+void detail::read_controller_section(
+    const Reader& r, const YAML::Node& node, ControllerSection& c,
+    const std::function<void(const YAML::Node&, const std::string&)>& check_joints,
+    const std::function<void(const YAML::Node&, const tasks::Vector6d&)>& check_speeds) {
+  // First-order gains (1/s) at the scenarios' 1 kHz control rate (bounds::kGainTimesDtMax).
+  constexpr double kGainMax = bounds::kGainTimesDtMax / 1e-3;
+  r.check_keys(node, "controller",
+               {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation",
+                "yield_gain", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
+                "torque_limits_scale", "supervisor", "measurement_filter_time"});
+  if (node["m"]) {
+    const double m = r.number(node["m"], "controller.m");
+    if (m != 3.0 && m != 6.0) r.fail(node["m"], "controller.m", "must be 3 or 6");
+    c.m = static_cast<int>(m);
+  }
+  if (node["K_qp"]) {
+    c.K_qp = r.vector(node["K_qp"], "controller.K_qp", -1, 0.0, bounds::kJointStiffnessMax);
+    check_joints(node["K_qp"], "controller.K_qp");
+  }
+  if (node["K_qd"]) {
+    c.K_qd = r.vector(node["K_qd"], "controller.K_qd", -1, 0.0, bounds::kJointDampingMax);
+    check_joints(node["K_qd"], "controller.K_qd");
+  }
+  if (node["clik_gain"])
+    c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0, kGainMax);
+  if (const YAML::Node t = node["target"]) {
+    r.check_keys(t, "controller.target",
+                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
+    if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0, kGainMax);
+    if (t["max_linear_speed"]) {
+      c.target.max_linear_speed =
+          r.number(t["max_linear_speed"], "controller.target.max_linear_speed", 0.0);
+    }
+    if (t["max_angular_speed"]) {
+      c.target.max_angular_speed =
+          r.number(t["max_angular_speed"], "controller.target.max_angular_speed", 0.0);
+    }
+    if (t["smoothing_time"]) {
+      c.target.smoothing_time =
+          r.number(t["smoothing_time"], "controller.target.smoothing_time", 0.0);
+    }
+    if (t["max_lead"])
+      c.target.max_lead = r.number(t["max_lead"], "controller.target.max_lead", 0.0);
+  }
+  if (node["posture_gain"])
+    c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0, kGainMax);
+  if (node["regularisation"]) {
+    c.regularisation = r.number(node["regularisation"], "controller.regularisation", 0.0);
+  }
+  if (node["yield_gain"])
+    c.yield_gain = r.number(node["yield_gain"], "controller.yield_gain", 0.0, kGainMax);
+  if (node["fade_time"])
+    c.fade_time = r.number(node["fade_time"], "controller.fade_time", 0.0, 10.0);
+  if (const YAML::Node box = node["box"]) {
+    r.check_keys(box, "controller.box", {"min", "max"});
+    if (!box["min"] || !box["max"])
+      r.fail(box, "controller.box", "needs 'min' and 'max' [x, y, z]");
+    c.cartesian.p_min = r.vector(box["min"], "controller.box.min", 3);
+    c.cartesian.p_max = r.vector(box["max"], "controller.box.max", 3);
+    if ((c.cartesian.p_min.array() >= c.cartesian.p_max.array()).any()) {
+      r.fail(box, "controller.box", "every min must be below its max");
+    }
+  }
+  if (node["xdot_max"]) {
+    c.cartesian.xdot_max = r.vector(node["xdot_max"], "controller.xdot_max", 6, 0.0);
+    check_speeds(node["xdot_max"], c.cartesian.xdot_max);
+  }
+  if (node["xddot_max"]) {
+    c.cartesian.xddot_max = r.vector(node["xddot_max"], "controller.xddot_max", 6, 0.0);
+  }
+  if (node["joint_limits_scale"]) {
+    c.joint_limits_scale = r.number(node["joint_limits_scale"], "controller.joint_limits_scale",
+                                    0.01, bounds::kScaleMax);
+  }
+  if (node["torque_limits_scale"]) {
+    c.torque_limits_scale = r.number_above(
+        node["torque_limits_scale"], "controller.torque_limits_scale", 0.0, bounds::kScaleMax);
+  }
+  if (node["measurement_filter_time"]) {
+    c.measurement_filter_time =
+        r.number(node["measurement_filter_time"], "controller.measurement_filter_time", 0.0, 1.0);
+  }
+  // The controller configuration's own supervisor reader (one set of keys and checks).
+  if (const YAML::Node sup = node["supervisor"]) {
+    detail::read_supervisor(r, sup, "controller.supervisor", c.supervisor);
+  }
+}
+
+ControllerConfig controller_from_section(const ControllerSection& section,
+                                         const robot::RobotModel& model) {
+  controller::DefaultStackOptions options;
+  options.m = section.m;
+  options.fade_time = section.fade_time;
+  options.K_p = tasks::Vector6d::Constant(section.clik_gain);
+  options.target = section.target;
+  options.posture_gain = section.posture_gain;
+  options.yield_gain = section.yield_gain;
+  options.rho = section.regularisation;
+  options.joint_limits.scale = section.joint_limits_scale;
+  options.cartesian_limits = section.cartesian;
+  options.torque_limits = section.torque_limits_scale > 0.0;
+  options.torque_scale = section.torque_limits_scale > 0.0 ? section.torque_limits_scale : 1.0;
+  ControllerConfig config;
+  config.stack =
+      std::make_unique<controller::Stack>(controller::make_default_stack(model, options));
+  config.settings.K_qp = section.K_qp;
+  config.settings.K_qd = section.K_qd;
+  config.settings.supervisor = section.supervisor;
+  config.settings.measurement_filter_time = section.measurement_filter_time;
+  return config;
+}
+
 ControllerConfig parse_controller_config(const std::string& yaml, const std::string& source,
                                          const robot::RobotModel& model) {
   try {

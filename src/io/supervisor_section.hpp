@@ -1,12 +1,15 @@
-// Private: the one reader of a `supervisor:` mapping (compliance supervisor settings), for the
-// controller configuration (`supervisor:`) and a scenario's `controller.supervisor:`, so that both
-// take the same keys with the same checks and wording.
+// Private: the controller configuration reader's section readers for the other readers: the one
+// reader of a `supervisor:` mapping (the configuration's `supervisor:` and a scenario's
+// `controller.supervisor:`, the same keys, checks and wording) and of a scenario's compact
+// `controller:` section.
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/io/controller_section.hpp>
 
 #include "../yaml/yaml_reader.hpp"
 
+#include <functional>
 #include <string>
 
 namespace ahqp::io::detail {
@@ -15,5 +18,14 @@ namespace ahqp::io::detail {
 /// in the errors ("supervisor", "controller.supervisor"). Throws yaml::Error.
 void read_supervisor(const yaml::Reader& r, const YAML::Node& node, const std::string& field,
                      controller::SupervisorSettings& s);
+
+/// A scenario's `controller:` mapping (its compact form, docs/scenarios.md) into `c`, its
+/// supervisor through read_supervisor(). The caller checks what needs its robot:
+/// `check_joints(list, field)` a per-joint list's length, `check_speeds(list, xdot_max)` the tool
+/// speeds against the robot's limits. Throws yaml::Error.
+void read_controller_section(
+    const yaml::Reader& r, const YAML::Node& node, ControllerSection& c,
+    const std::function<void(const YAML::Node&, const std::string&)>& check_joints,
+    const std::function<void(const YAML::Node&, const tasks::Vector6d&)>& check_speeds);
 
 }  // namespace ahqp::io::detail

@@ -53,8 +53,6 @@ class Reader : public yaml::Reader {
 constexpr double kInf = Reader::kInf;
 // The largest seed a file may give (2^53: every seed is exact as a YAML number, too).
 constexpr long long kMaxSeed = 9007199254740992LL;
-// First-order gains (1/s) at the scenarios' 1 kHz control rate (io::bounds::kGainTimesDtMax).
-constexpr double kGainMax = io::bounds::kGainTimesDtMax / 1e-3;
 
 // The robot's limits file (beside the model unless robot.limits names one); nullopt when it
 // cannot be read (loading the model reports that).
@@ -217,87 +215,16 @@ void read_plant(const Reader& r, const YAML::Node& node, Scenario& s) {
 }
 
 void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
-  r.expect_map(node, "controller",
-               {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation",
-                "yield_gain", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
-                "torque_limits_scale", "supervisor", "measurement_filter_time"});
-  ControllerSection& c = s.controller;
-  if (node["m"]) {
-    const double m = r.number(node["m"], "controller.m");
-    if (m != 3.0 && m != 6.0) r.fail(node["m"], "controller.m", "must be 3 or 6");
-    c.m = static_cast<int>(m);
-  }
-  if (node["K_qp"]) {
-    c.K_qp = r.vector(node["K_qp"], "controller.K_qp", -1, 0.0, io::bounds::kJointStiffnessMax);
-    check_joint_count(r, node["K_qp"], "controller.K_qp", s);
-  }
-  if (node["K_qd"]) {
-    c.K_qd = r.vector(node["K_qd"], "controller.K_qd", -1, 0.0, io::bounds::kJointDampingMax);
-    check_joint_count(r, node["K_qd"], "controller.K_qd", s);
-  }
-  if (node["clik_gain"])
-    c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0, kGainMax);
-  if (const YAML::Node t = node["target"]) {
-    r.expect_map(t, "controller.target",
-                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
-    if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0, kGainMax);
-    if (t["max_linear_speed"]) {
-      c.target.max_linear_speed =
-          r.number(t["max_linear_speed"], "controller.target.max_linear_speed", 0.0);
-    }
-    if (t["max_angular_speed"]) {
-      c.target.max_angular_speed =
-          r.number(t["max_angular_speed"], "controller.target.max_angular_speed", 0.0);
-    }
-    if (t["smoothing_time"]) {
-      c.target.smoothing_time =
-          r.number(t["smoothing_time"], "controller.target.smoothing_time", 0.0);
-    }
-    if (t["max_lead"])
-      c.target.max_lead = r.number(t["max_lead"], "controller.target.max_lead", 0.0);
-  }
-  if (node["posture_gain"])
-    c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0, kGainMax);
-  if (node["regularisation"]) {
-    c.regularisation = r.number(node["regularisation"], "controller.regularisation", 0.0);
-  }
-  if (node["yield_gain"])
-    c.yield_gain = r.number(node["yield_gain"], "controller.yield_gain", 0.0, kGainMax);
-  if (node["fade_time"])
-    c.fade_time = r.number(node["fade_time"], "controller.fade_time", 0.0, 10.0);
-  if (const YAML::Node box = node["box"]) {
-    r.expect_map(box, "controller.box", {"min", "max"});
-    if (!box["min"] || !box["max"])
-      r.fail(box, "controller.box", "needs 'min' and 'max' [x, y, z]");
-    c.cartesian.p_min = r.vector3(box["min"], "controller.box.min");
-    c.cartesian.p_max = r.vector3(box["max"], "controller.box.max");
-    if ((c.cartesian.p_min.array() >= c.cartesian.p_max.array()).any()) {
-      r.fail(box, "controller.box", "every min must be below its max");
-    }
-  }
-  if (node["xdot_max"]) {
-    c.cartesian.xdot_max = r.vector(node["xdot_max"], "controller.xdot_max", 6, 0.0);
-    check_tool_speeds(r, node["xdot_max"], s, c.cartesian.xdot_max);
-  }
-  if (node["xddot_max"]) {
-    c.cartesian.xddot_max = r.vector(node["xddot_max"], "controller.xddot_max", 6, 0.0);
-  }
-  if (node["joint_limits_scale"]) {
-    c.joint_limits_scale = r.number(node["joint_limits_scale"], "controller.joint_limits_scale",
-                                    0.01, io::bounds::kScaleMax);
-  }
-  if (node["torque_limits_scale"]) {
-    c.torque_limits_scale = r.number_above(
-        node["torque_limits_scale"], "controller.torque_limits_scale", 0.0, io::bounds::kScaleMax);
-  }
-  if (node["measurement_filter_time"]) {
-    c.measurement_filter_time =
-        r.number(node["measurement_filter_time"], "controller.measurement_filter_time", 0.0, 1.0);
-  }
-  // The controller configuration's own supervisor reader (one set of keys and checks).
-  if (const YAML::Node sup = node["supervisor"]) {
-    io::detail::read_supervisor(r, sup, "controller.supervisor", c.supervisor);
-  }
+  // The controller configuration reader's (io) reader of the compact section; the scenario adds
+  // the checks against its robot's limits file.
+  io::detail::read_controller_section(
+      r, node, s.controller,
+      [&](const YAML::Node& list, const std::string& field) {
+        check_joint_count(r, list, field, s);
+      },
+      [&](const YAML::Node& list, const tasks::Vector6d& xdot_max) {
+        check_tool_speeds(r, list, s, xdot_max);
+      });
 }
 
 void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {

@@ -18,25 +18,9 @@ ScenarioController make_scenario_controller(const Scenario& scenario,
     made.stack = std::move(config.stack);
     made.settings = std::move(config.settings);
   } else {
-    const ControllerSection& section = scenario.controller;
-    controller::DefaultStackOptions options;
-    options.m = section.m;
-    options.fade_time = section.fade_time;
-    options.K_p = tasks::Vector6d::Constant(section.clik_gain);
-    options.target = section.target;
-    options.posture_gain = section.posture_gain;
-    options.yield_gain = section.yield_gain;
-    options.rho = section.regularisation;
-    options.joint_limits.scale = section.joint_limits_scale;
-    options.cartesian_limits = section.cartesian;
-    options.torque_limits = section.torque_limits_scale > 0.0;
-    options.torque_scale = section.torque_limits_scale > 0.0 ? section.torque_limits_scale : 1.0;
-    made.stack =
-        std::make_unique<controller::Stack>(controller::make_default_stack(model, options));
-    made.settings.K_qp = section.K_qp;
-    made.settings.K_qd = section.K_qd;
-    made.settings.supervisor = section.supervisor;
-    made.settings.measurement_filter_time = section.measurement_filter_time;
+    io::ControllerConfig config = io::controller_from_section(scenario.controller, model);
+    made.stack = std::move(config.stack);
+    made.settings = std::move(config.settings);
   }
   made.settings.dt = dt;
   controller::Stack& stack = *made.stack;

@@ -4,6 +4,7 @@
 
 #include <ahqp/controller/controller.hpp>
 #include <ahqp/controller/stack.hpp>
+#include <ahqp/io/controller_section.hpp>
 #include <ahqp/robot/robot_model.hpp>
 
 #include <filesystem>
@@ -49,6 +50,12 @@ struct ControllerConfig {
 /// posture and target tasks). Throws ConfigError. Allocates (setup).
 ControllerConfig load_controller_config(const std::filesystem::path& file,
                                         const robot::RobotModel& model);
+
+/// The default stack with a compact section's values and gains (a scenario's `controller:`,
+/// read by this reader too: src/io/supervisor_section.hpp). Gains the section does not give stay
+/// empty (the controller takes the robot folder's). Allocates (setup).
+ControllerConfig controller_from_section(const ControllerSection& section,
+                                         const robot::RobotModel& model);
 
 /// The same from YAML text; `source` names it in the errors.
 ControllerConfig parse_controller_config(const std::string& yaml, const std::string& source,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/io/controller_section.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/plant_settings.hpp>
@@ -34,25 +35,9 @@ enum class ScenarioKind {
 
 std::string_view to_string(ScenarioKind kind);
 
-/// The controller's stack (DESIGN.md's default stack, controller::make_default_stack) and gains.
-/// Defaults are the default stack's, except the Cartesian box, which is the scenario's.
-struct ControllerSection {
-  int m = 6;                   ///< Cartesian task dimension (6 pose, 3 position)
-  Eigen::VectorXd K_qp, K_qd;  ///< empty: the robot folder's gains (robot.yaml)
-  double clik_gain = 10.0;     ///< K_p of (10), 1/s, every row
-  /// The target task; max_lead 1 mm unless the file says otherwise (docs/scenarios.md).
-  tasks::TargetTaskSettings target{.max_lead = 0.001};
-  double posture_gain = 2.0;         ///< gain of (13), 1/s; 0 leaves the posture task out
-  double regularisation = 1e-3;      ///< ρ of (11)
-  double yield_gain = 5.0;           ///< K_y of the yield task (free behaviour); 0 leaves it out
-  double fade_time = 0.5;            ///< s, task transitions
-  tasks::CartesianLimits cartesian;  ///< the box on x_d, ẋ_d and ẍ_d limits
-  double joint_limits_scale = 1.0;   ///< factor on q̇, q̈, q⃛ limits in the hard level
-  double torque_limits_scale = 1.0;  ///< factor on τ_max in (19); 0 leaves (19) out
-  controller::SupervisorSettings supervisor;
-  /// s, ControllerSettings::measurement_filter_time (0: the measured q as read)
-  double measurement_filter_time = 0.02;
-};
+/// The controller's stack and gains in a scenario's compact form (io::ControllerSection: read and
+/// built by the controller configuration reader).
+using ControllerSection = io::ControllerSection;
 
 /// A change of the target pose of (12) at time t (the orientation is kept when not given).
 struct TargetEvent {
