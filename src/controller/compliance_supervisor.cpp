@@ -21,7 +21,8 @@ bool SupervisorSettings::valid() const {
          offset_time >= 0.0 && std::isfinite(rest_rate) && rest_rate >= 0.0 &&
          std::isfinite(offset_limit) && offset_limit >= 0.0 && std::isfinite(identify_time) &&
          identify_time >= 0.0 && std::isfinite(identify_tau) && identify_tau >= 0.0 &&
-         std::isfinite(identify_limit) && identify_limit >= 0.0;
+         std::isfinite(identify_limit) && identify_limit >= 0.0 && std::isfinite(friction_torque) &&
+         friction_torque >= 0.0 && !std::isnan(release_power);
 }
 
 ComplianceSupervisor::ComplianceSupervisor(const SupervisorSettings& settings, int max_events,
@@ -39,6 +40,11 @@ ComplianceSupervisor::ComplianceSupervisor(const SupervisorSettings& settings, i
 
 void ComplianceSupervisor::identify() {
   if (behaviour_ == Behaviour::kConstrained) identify_left_ = settings_.identify_time;
+}
+
+void ComplianceSupervisor::set_motion(double dt, double power) {
+  constexpr double kMotionTime = 0.2;  // s
+  if (std::isfinite(power)) motion_ += std::min(1.0, dt / kMotionTime) * (power - motion_);
 }
 
 bool ComplianceSupervisor::set_joint_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
@@ -61,6 +67,7 @@ void ComplianceSupervisor::reset() {
   base_.setZero();
   smooth_.setZero();
   deviation_ = 0.0;
+  motion_ = 0.0;
   identify_left_ = settings_.identify_time;
 }
 
@@ -118,7 +125,8 @@ bool ComplianceSupervisor::update(double t, double dt, double e_q) {
   if (!settings_.enabled) return false;
   // A NaN e_q counts as neither above nor below (the controller's safe state handles it).
   above_time_ = e_q > settings_.threshold ? above_time_ + dt : 0.0;
-  below_time_ = e_q < settings_.release ? below_time_ + dt : 0.0;
+  const bool at_rest = motion_ < settings_.release_power;
+  below_time_ = e_q < settings_.release && at_rest ? below_time_ + dt : 0.0;
   Behaviour next = behaviour_;
   if (behaviour_ == Behaviour::kConstrained && above_time_ >= settings_.dwell_on) {
     next = Behaviour::kFree;

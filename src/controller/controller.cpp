@@ -88,7 +88,7 @@ ControllerError ControllerSettings::validate(int n) {
       !(speed_guard_fraction > 0.0) || !std::isfinite(speed_guard_fraction) ||
       !(speed_guard_gain >= 0.0) || !std::isfinite(speed_guard_gain) || !supervisor.valid() ||
       !(measurement_filter_time >= 0.0) || !std::isfinite(measurement_filter_time) ||
-      solver.validate() != solver::HlspError::kNone) {
+      !gravity_estimate.valid() || solver.validate() != solver::HlspError::kNone) {
     return ControllerError::kBadSettings;
   }
   return ControllerError::kNone;
@@ -101,7 +101,8 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
       settings_(std::move(settings)),
       supervisor_(settings_.supervisor, 256, model.num_joints()),
       measurement_filter_(model.num_joints()),
-      lag_(model.num_joints()) {
+      lag_(model.num_joints()),
+      gravity_(model, settings_.gravity_estimate) {
   const int n = model.num_joints();
   const tasks::VariableLayout layout = stack_.layout();
   if (layout.n != n || !layout.valid()) {
@@ -139,9 +140,19 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   }
   set_supervised_tasks(target_tasks_, yield_task_);
   // The supervisor judges the external torque K_qp (q − q_d − l − o) in radians of the robot
-  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a larger force to switch.
+  // folder's default stiffness (robot.yaml gains), so that a stiffer impedance does not need a
+  // larger force to switch.
   if (model.description().stiffness.size() == n) {
-    supervisor_.set_joint_weights(settings_.K_qp.cwiseQuotient(model.description().stiffness));
+    // Dry friction holds up to friction_torque at rest and opposes every motion: a joint whose
+    // threshold torque (threshold × K_ref) is below it is judged on at most 80 % friction
+    // (docs/controller.md, "Friction").
+    Eigen::VectorXd weights = settings_.K_qp.cwiseQuotient(model.description().stiffness);
+    const SupervisorSettings& sup = settings_.supervisor;
+    for (int i = 0; i < n; ++i) {
+      const double torque = sup.threshold * model.description().stiffness(i);
+      if (torque > 0.0) weights(i) /= std::max(1.0, sup.friction_torque / (0.8 * torque));
+    }
+    supervisor_.set_joint_weights(weights);
   }
   data_.context = tasks::TickContext(layout);
   data_.context.dt = settings_.dt;
@@ -195,6 +206,11 @@ robot::PayloadError Controller::set_payload(const robot::Payload& payload, doubl
   payload_ramp_time_ = ramp_time;
   payload_progress_ = 0.0;
   if (ramp_time == 0.0) step_payload_ramp();
+  // An announced grasp or release: the gravity-error estimate identifies what the announcement
+  // got wrong once the ramp is through (nobody touches the arm meanwhile, the caller vouches).
+  if (settings_.gravity_estimate.identify_at_grasp &&
+      supervisor_.behaviour() == Behaviour::kConstrained)
+    gravity_.identify(ramp_time + settings_.gravity_estimate.identify_time);
   return robot::PayloadError::none;
 }
 
@@ -277,6 +293,8 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   measurement_filter_.reset(q, dq);
   const tasks::TickContext& c = data_.context;
   supervisor_.reset();
+  gravity_.reset(robot_data_, dq);
+  gravity_freeze_left_ = 0.0;
   anchor_references();
   data_.tau = c.g;
   data_.tau_unlimited = c.g;
@@ -509,9 +527,30 @@ void Controller::supervise() {
     // nothing to predict, the lag is held at zero.
     lag_.reset();
   }
+  // The power the springs take in from whoever moves the arm away from q_d (the release).
+  double power = 0.0;
+  for (Eigen::Index i = 0; i < c.dq.size(); ++i)
+    power += c.dq(i) * settings_.K_qp(i) * (c.q(i) - data_.q_d(i));
+  supervisor_.set_motion(settings_.dt, power);
   if (supervisor_.update(data_.t, settings_.dt, c.q, data_.q_d, lag_.expected()))
     switch_behaviour(supervisor_.behaviour());
   data_.behaviour = supervisor_.behaviour();
+  // The gravity-error estimate: identified in the windows (start, announced grasps), learned
+  // while the reference moves in the constrained behaviour, frozen at rest, in the free behaviour
+  // and for a while after a contact (docs/controller.md, "Gravity-error estimate").
+  const GravityEstimatorSettings& ge = settings_.gravity_estimate;
+  const bool constrained = supervisor_.behaviour() == Behaviour::kConstrained;
+  if (!constrained ||
+      supervisor_.deviation() > ge.freeze_level * supervisor_.settings().threshold) {
+    gravity_freeze_left_ = ge.freeze_time;
+  } else {
+    gravity_freeze_left_ = std::max(0.0, gravity_freeze_left_ - settings_.dt);
+  }
+  const double weight = gravity_freeze_left_ > 0.0 || !ge.learn_in_motion
+                            ? 0.0
+                            : gravity_.motion_weight(data_.dq_d, data_.ddq_d, settings_.dt);
+  // data_.tau still holds the command applied over the last period.
+  gravity_.update(settings_.dt, robot_data_, c.dq, data_.tau, weight, constrained);
 }
 
 void Controller::switch_behaviour(Behaviour to) {
@@ -544,6 +583,7 @@ void Controller::joint_impedance_stage() {
   const tasks::TickContext& c = data_.context;
   joint_impedance(settings_.K_qp, settings_.K_qd, data_.q_d, data_.dq_d, c.q, c.dq, c.g,
                   data_.tau_unlimited);
+  data_.tau_unlimited += gravity_.torque();
   if (settings_.speed_guard_gain > 0.0) {
     const Eigen::VectorXd& dq_max = model_.limits().dq_max;
     for (Eigen::Index i = 0; i < c.dq.size(); ++i) {
@@ -654,6 +694,8 @@ void Controller::leave_braking() {
   // back to them); from the free behaviour the targets are re-anchored too.
   const bool was_free = supervisor_.behaviour() == Behaviour::kFree;
   supervisor_.reset();
+  gravity_.reanchor(robot_data_, data_.context.dq);
+  gravity_freeze_left_ = settings_.gravity_estimate.freeze_time;
   anchor_references();
   if (was_free) {
     switch_behaviour(Behaviour::kConstrained);

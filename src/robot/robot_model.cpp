@@ -292,6 +292,23 @@ int RobotModel::frame_id(std::string_view name) const {
 const std::string& RobotModel::frame_name(int frame) const {
   return impl_->frame_names.at(static_cast<std::size_t>(frame));
 }
+RobotModel::JointBody RobotModel::joint_body(int i) const {
+  const RobotModelImpl& mi = *impl_;
+  const mjModel* m = mi.mj_model.get();
+  const int body = m->jnt_bodyid[mi.joint_ids.at(static_cast<std::size_t>(i))];
+  JointBody out;
+  out.frame = mi.num_sites() + body;
+  out.mass = m->body_subtreemass[body];
+  if (static_cast<std::size_t>(i) + 1 < mi.joint_ids.size()) {
+    const int next = m->jnt_bodyid[mi.joint_ids[static_cast<std::size_t>(i) + 1]];
+    if (next != body) out.mass -= m->body_subtreemass[next];
+  }
+  out.com = Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * body);
+  const int joint = mi.joint_ids[static_cast<std::size_t>(i)];
+  out.axis = Eigen::Map<const Eigen::Vector3d>(m->jnt_axis + 3 * joint).normalized();
+  return out;
+}
+
 int RobotModel::num_frames() const {
   return static_cast<int>(impl_->frame_names.size());
 }

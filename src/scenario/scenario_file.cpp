@@ -215,11 +215,15 @@ void read_plant(const Reader& r, const YAML::Node& node, Scenario& s) {
   }
 }
 
+void read_gravity_estimate(const Reader& r, const YAML::Node& node,
+                           controller::GravityEstimatorSettings& v);
+
 void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
-  r.expect_map(node, "controller",
-               {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation",
-                "yield_gain", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
-                "torque_limits_scale", "supervisor", "measurement_filter_time"});
+  r.expect_map(
+      node, "controller",
+      {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation", "yield_gain",
+       "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale", "torque_limits_scale",
+       "supervisor", "measurement_filter_time", "gravity_estimate"});
   ControllerSection& c = s.controller;
   if (node["m"]) {
     const double m = r.number(node["m"], "controller.m");
@@ -293,10 +297,13 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
     c.measurement_filter_time =
         r.number(node["measurement_filter_time"], "controller.measurement_filter_time", 0.0, 1.0);
   }
+  if (const YAML::Node ge = node["gravity_estimate"])
+    read_gravity_estimate(r, ge, c.gravity_estimate);
   if (const YAML::Node sup = node["supervisor"]) {
     r.expect_map(sup, "controller.supervisor",
                  {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
-                  "rest_rate", "offset_limit", "identify_time", "identify_tau", "identify_limit"});
+                  "rest_rate", "offset_limit", "identify_time", "identify_tau", "identify_limit",
+                  "friction_torque", "release_power"});
     controller::SupervisorSettings& v = c.supervisor;
     if (sup["enabled"]) v.enabled = r.boolean(sup["enabled"], "controller.supervisor.enabled");
     if (sup["threshold"])
@@ -311,12 +318,47 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
                                      {"offset_limit", &v.offset_limit},
                                      {"identify_time", &v.identify_time},
                                      {"identify_tau", &v.identify_tau},
-                                     {"identify_limit", &v.identify_limit}}) {
+                                     {"identify_limit", &v.identify_limit},
+                                     {"friction_torque", &v.friction_torque},
+                                     {"release_power", &v.release_power}}) {
       if (sup[key]) *value = r.number(sup[key], std::string("controller.supervisor.") + key, 0.0);
     }
     if (!(v.release < v.threshold)) {
       r.fail(sup, "controller.supervisor", "release must be below threshold");
     }
+  }
+}
+
+void read_gravity_estimate(const Reader& r, const YAML::Node& node,
+                           controller::GravityEstimatorSettings& v) {
+  const std::string name = "controller.gravity_estimate";
+  r.expect_map(node, name,
+               {"enabled", "observer_gain", "identify_time", "identify_forget", "identify_at_grasp",
+                "learn_in_motion", "learn_distance", "learn_acceleration", "noise", "mass_fraction",
+                "payload_mass", "payload_reach", "payload_offset", "friction_torque",
+                "limit_fraction", "freeze_level", "freeze_time"});
+  if (node["enabled"]) v.enabled = r.boolean(node["enabled"], name + ".enabled");
+  if (node["learn_in_motion"])
+    v.learn_in_motion = r.boolean(node["learn_in_motion"], name + ".learn_in_motion");
+  if (node["identify_at_grasp"])
+    v.identify_at_grasp = r.boolean(node["identify_at_grasp"], name + ".identify_at_grasp");
+  for (const auto& [key, value] : {std::pair{"observer_gain", &v.observer_gain},
+                                   {"identify_time", &v.identify_time},
+                                   {"identify_forget", &v.identify_forget},
+                                   {"mass_fraction", &v.mass_fraction},
+                                   {"payload_mass", &v.payload_mass},
+                                   {"payload_reach", &v.payload_reach},
+                                   {"payload_offset", &v.payload_offset},
+                                   {"friction_torque", &v.friction_torque},
+                                   {"limit_fraction", &v.limit_fraction},
+                                   {"freeze_level", &v.freeze_level},
+                                   {"freeze_time", &v.freeze_time}}) {
+    if (node[key]) *value = r.number(node[key], name + "." + key, 0.0);
+  }
+  for (const auto& [key, value] : {std::pair{"learn_distance", &v.learn_distance},
+                                   {"learn_acceleration", &v.learn_acceleration},
+                                   {"noise", &v.noise}}) {
+    if (node[key]) *value = r.number_above(node[key], name + "." + key, 0.0);
   }
 }
 

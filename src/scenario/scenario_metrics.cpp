@@ -111,6 +111,65 @@ void interaction_metrics(const Scenario& scenario, const RunResult& run, Json& m
   m["switch_dq_d_jump_radps"] = dq_jump;
 }
 
+// Issue 12.3/12.4 (model errors absorbed, slow pulls): whether the arm stayed put before anyone
+// touched it and after the person (or the steady pull) let go.
+// First touch: the first scripted push or pull, or the person's grasp (the run's end if none).
+double first_touch(const Scenario& scenario, double end) {
+  double t = end;
+  if (scenario.human) t = std::min(t, scenario.human->grasp_time);
+  for (const sim::ForceImpulse& f : scenario.disturbances) t = std::min(t, f.start_time);
+  return t;
+}
+
+// The person lets go (human release), or the steady pull (a disturbance longer than a short push)
+// ends; negative when neither.
+double let_go(const Scenario& scenario) {
+  if (scenario.human) return scenario.human->release_time;
+  for (const sim::ForceImpulse& f : scenario.disturbances) {
+    if (f.duration > 0.15 + 1e-9) return f.start_time + f.duration;
+  }
+  return -1.0;
+}
+
+void model_error_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const Series s(run);
+  if (s.empty() || run.tool_position.size() != static_cast<std::size_t>(s.size())) return;
+  const double end = run.log.samples.back().t;
+  const double touch = first_touch(scenario, end);
+  int before = 0;
+  for (const controller::SwitchEvent& e : run.switches) before += e.t < touch ? 1 : 0;
+  m["first_touch_s"] = touch;
+  m["switches_before_touch"] = before;
+  // The tool's largest distance from where it was at the start of the hold: from t = 0 when the
+  // run starts by holding its pose, else over the last second before the first touch (after the
+  // reach).
+  const bool reaches =
+      scenario.initial_target.has_value() ||
+      (!scenario.target_events.empty() && scenario.target_events.front().t < touch);
+  const double t0 = reaches ? std::max(0.0, touch - 1.0) : 0.0;
+  const long k0 = s.at(t0), k1 = s.at(touch);
+  m["hold_error_mm"] =
+      1e3 * s.max_over(k0, k1, [&](long k) { return (s.position(k) - s.position(k0)).norm(); });
+  const double release = let_go(scenario);
+  if (release >= 0.0 && release < end) {
+    const long kr = s.at(release);
+    const double z = s.position(kr).z();
+    m["sink_after_release_mm"] =
+        1e3 * s.max_over(kr, s.size(), [&](long k) { return z - s.position(k).z(); });
+  }
+  // The person's force when the arm switched to the free behaviour (first switch after the grasp).
+  if (scenario.human) {
+    Json force = nullptr;
+    for (const controller::SwitchEvent& e : run.switches) {
+      if (e.to == controller::Behaviour::kFree && e.t >= scenario.human->grasp_time) {
+        force = s.force(s.at(e.t));
+        break;
+      }
+    }
+    m["switch_force_N"] = force;
+  }
+}
+
 Json common_metrics(const Scenario& scenario, const RunResult& run) {
   // Every tick's check, made as the run went (the kept log may hold every log_stride-th row only).
   const analysis::LimitCheckReport report =
@@ -181,6 +240,7 @@ Json common_metrics(const Scenario& scenario, const RunResult& run) {
     m["braking_ticks"] = recovery.braking_ticks;
   }
   interaction_metrics(scenario, run, m);
+  model_error_metrics(scenario, run, m);
   return m;
 }
 

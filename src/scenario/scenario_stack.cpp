@@ -36,6 +36,7 @@ ScenarioController make_scenario_controller(const Scenario& scenario,
     made.settings.K_qp = section.K_qp;
     made.settings.K_qd = section.K_qd;
     made.settings.supervisor = section.supervisor;
+    made.settings.gravity_estimate = section.gravity_estimate;
     made.settings.measurement_filter_time = section.measurement_filter_time;
   }
   made.settings.dt = dt;

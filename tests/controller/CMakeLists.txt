@@ -37,3 +37,9 @@ add_executable(test_controller_plant test_supervisor_plant.cpp)
 target_link_libraries(test_controller_plant PRIVATE ahqp::controller ahqp::sim GTest::gtest_main)
 target_compile_definitions(test_controller_plant PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 gtest_discover_tests(test_controller_plant)
+
+# Issue 12.4: the gravity-error estimate (own executable: it counts allocations).
+add_executable(test_gravity_estimator test_gravity_estimator.cpp)
+target_link_libraries(test_gravity_estimator PRIVATE ahqp::controller GTest::gtest_main)
+target_compile_definitions(test_gravity_estimator PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
+gtest_discover_tests(test_gravity_estimator)

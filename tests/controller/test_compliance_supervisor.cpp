@@ -11,6 +11,7 @@ namespace {
 
 TEST(ComplianceSupervisor, ShortExcursionAboveThresholdDoesNotSwitch) {
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   ComplianceSupervisor supervisor(settings);
   const double dt = 1e-3;
@@ -29,6 +30,7 @@ TEST(ComplianceSupervisor, ShortExcursionAboveThresholdDoesNotSwitch) {
 
 TEST(ComplianceSupervisor, SustainedErrorSwitchesAfterTheDwellAndBackWithHysteresis) {
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   ComplianceSupervisor supervisor(settings);
   const double dt = 1e-3;
@@ -57,6 +59,7 @@ TEST(ComplianceSupervisor, SustainedErrorSwitchesAfterTheDwellAndBackWithHystere
 
 TEST(ComplianceSupervisor, RingKeepsTheNewestEvents) {
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   settings.dwell_on = settings.dwell_off = 0.0;
   ComplianceSupervisor supervisor(settings, 4);
@@ -77,6 +80,7 @@ TEST(ComplianceSupervisor, RingKeepsTheNewestEvents) {
 // not learned.
 TEST(ComplianceSupervisor, LearnsAStaticOffsetAtRestAndJudgesAPushAgainstIt) {
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   ComplianceSupervisor supervisor(settings, 16, 2);
   const double dt = 1e-3;
@@ -106,6 +110,7 @@ TEST(ComplianceSupervisor, LearnsAStaticOffsetAtRestAndJudgesAPushAgainstIt) {
 
 TEST(ComplianceSupervisor, ASlowRampIsNotLearnedAndTheOffsetIsCapped) {
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   ComplianceSupervisor supervisor(settings, 16, 1);
   const double dt = 1e-3;
@@ -137,6 +142,7 @@ TEST(ComplianceSupervisor, JointWeightsJudgeTheTorqueNotTheAngle) {
   // angle: both must switch exactly when the reference robot would, and the offset is returned
   // in the joint's own radians.
   SupervisorSettings settings;
+  settings.offset_time = 0.5;    // the static offset is opt-in (off by default)
   settings.identify_time = 0.0;  // these signals start at once
   settings.offset_time = 0.0;
   const double dt = 1e-3;
@@ -164,6 +170,7 @@ TEST(ComplianceSupervisor, JointWeightsJudgeTheTorqueNotTheAngle) {
   }
   // The learned offset comes back in rad: w o_weighted / w.
   SupervisorSettings learning;
+  learning.offset_time = 0.5;    // the static offset is opt-in (off by default)
   learning.identify_time = 0.0;  // these signals start at once
   ComplianceSupervisor supervisor(learning, 16, 2);
   supervisor.set_joint_weights(weights);
@@ -184,6 +191,7 @@ TEST(ComplianceSupervisor, IdentifiesAnUnknownLoadAtTheStartAndStillSwitchesOnAP
   // identification window learns it without switching; after the window a further 15 mrad held
   // (a person) switches after the dwell, judged against the identified offset.
   SupervisorSettings settings;
+  settings.offset_time = 0.5;  // the static offset is opt-in (off by default)
   settings.identify_time = 0.5;
   ComplianceSupervisor supervisor(settings, 16, 1);
   const double dt = 1e-3;

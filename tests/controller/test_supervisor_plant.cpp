@@ -145,6 +145,9 @@ ReachRun run_fast_reaches(bool expect_lag) {
   plant.reset(model.home(), Eigen::VectorXd::Zero(7));
   ControllerSettings settings;
   settings.supervisor.expect_lag = expect_lag;
+  // The lag model alone is judged here: the friction weighting (which also relaxes joint 7, the
+  // one that lags) is off.
+  settings.supervisor.friction_torque = 0.0;
   DefaultStackIds ids;
   Controller controller(model, make_default_stack(model, {}, &ids), settings);
   auto& target = static_cast<tasks::TargetTask&>(controller.stack().task(ids.target));

@@ -126,3 +126,33 @@ if(TARGET ahqp_cli)
                        scenario_gains_disturbance-payload
                        PROPERTIES LABELS scenario TIMEOUT 600)
 endif()
+
+if(TARGET ahqp_cli)
+  # Issue 12.4: model errors are absorbed (gravity-error estimate, friction weighting): no switch
+  # before the first touch, the tool held within 5 mm, no sinking after the release (MODEL_ERROR;
+  # NAME model-error: the lift envelope itself is not claimed with these errors). Each failed on
+  # main 581aad6. Issue 12.3: a slow pull (lift-slow.yaml) switches within the fast pull's force
+  # envelope and leaves ≤ 5 N held.
+  set(_mass_half "0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5")
+  set(_mass_and_half "1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5")
+  ahqp_scenario_script_test(scenario_model_error_disturbance_payload3 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/disturbance.yaml me_dist_payload3
+                            -DNAME=disturbance -DPAYLOAD=3.0 -DMODEL_ERROR=ON
+                            -DALLOW_RATE_LIMITED=ON)
+  ahqp_scenario_script_test(scenario_model_error_lift_mass05 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass05 -DNAME=model-error
+                            "-DMASS_SCALE=${_mass_half}" -DMODEL_ERROR=ON -DALLOW_RATE_LIMITED=ON)
+  ahqp_scenario_script_test(scenario_model_error_lift_mass15 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass15 -DNAME=model-error
+                            "-DMASS_SCALE=${_mass_and_half}" -DMODEL_ERROR=ON
+                            -DALLOW_RATE_LIMITED=ON)
+  ahqp_scenario_script_test(scenario_model_error_lift_friction1 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_friction1
+                            -DNAME=model-error -DFRICTIONLOSS=1.0 -DMODEL_ERROR=ON
+                            -DALLOW_RATE_LIMITED=ON)
+  ahqp_scenario_script_test(scenario_slow_pull check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift-slow.yaml slow_pull -DNAME=lift-slow)
+  set_tests_properties(scenario_model_error_disturbance_payload3 scenario_model_error_lift_mass05
+                       scenario_model_error_lift_mass15 scenario_model_error_lift_friction1
+                       scenario_slow_pull PROPERTIES LABELS scenario TIMEOUT 600)
+endif()

@@ -2,11 +2,15 @@
 # thresholds of issue 5. NAME selects the scenario's thresholds. With MASS_SCALE (the 7 link mass
 # factors, comma-separated) and/or FRICTION (ON: the identified joint friction), the scenario is
 # first copied into WORK with those plant perturbations added (issue 6: the figures hold with
-# ±20 % link masses and friction) and its relative paths made absolute.
+# ±20 % link masses and friction) and its relative paths made absolute. Issue 12.4: PAYLOAD (kg,
+# an unknown load at 50 mm from the flange the controller is not told of) and FRICTIONLOSS (N·m of
+# dry friction on every joint, MuJoCo's frictionloss) perturb the plant as well; MODEL_ERROR (ON)
+# checks that the model error is absorbed: no switch before the first touch, the tool held within
+# 5 mm, no sinking after the release (5 mm).
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(run_file "${SCENARIO}")
-if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q)
+if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q OR DEFINED PAYLOAD OR DEFINED FRICTIONLOSS)
   file(READ "${SCENARIO}" text)
   get_filename_component(dir "${SCENARIO}" DIRECTORY)
   string(REPLACE ": ../" ": ${dir}/../" text "${text}")
@@ -21,6 +25,13 @@ if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q)
   endif()
   if(DEFINED MASS_SCALE)
     string(APPEND perturbation "  link_mass_scale: [${MASS_SCALE}]\n")
+  endif()
+  if(DEFINED PAYLOAD)
+    string(APPEND perturbation "  payload: {mass: ${PAYLOAD}, com: [0, 0, 0.05]}\n")
+  endif()
+  if(DEFINED FRICTIONLOSS)
+    set(_f "${FRICTIONLOSS}")
+    string(APPEND perturbation "  frictionloss: [${_f}, ${_f}, ${_f}, ${_f}, ${_f}, ${_f}, ${_f}]\n")
   endif()
   string(REGEX REPLACE "\nplant:\n" "\nplant:\n${perturbation}" perturbed "${text}")
   if(perturbed STREQUAL text)
@@ -87,6 +98,17 @@ if(DEFINED NOISE_Q OR NAME STREQUAL "hold")
   expect(held_joint_wander_rad LE 0.05)
 endif()
 expect(completed IS ON)
+if(MODEL_ERROR)
+  expect(switches_before_touch EQ 0)
+  expect(hold_error_mm LE 5)
+  expect(sink_after_release_mm LE 5)
+endif()
+# Issue 12.3: a slow pull switches within the fast pull's force envelope and leaves little held.
+if(NAME STREQUAL "lift-slow")
+  expect(switch_force_N LE 27)
+  expect(human_force_held_N LE 5)
+  expect(switches_before_touch EQ 0)
+endif()
 if(NAME STREQUAL "lift")
   expect(lift_mm GE 70)
   expect(lift_mm LE 90)

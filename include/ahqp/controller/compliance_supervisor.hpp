@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -26,8 +27,9 @@ struct SupervisorSettings {
   double dwell_off = 0.4;    ///< s
   /// s: time constant of the static-offset estimate o (the part of q − q_d that the joint springs
   /// hold against an unmodelled load or friction), learned at rest in the constrained behaviour;
-  /// 0: no estimate (o = 0, e_q judged as it is).
-  double offset_time = 0.5;
+  /// 0 (default since the gravity-error estimate, docs/controller.md): no estimate (o = 0, e_q
+  /// judged as it is). It learns a slow pull as well (issue 12.3).
+  double offset_time = 0.0;
   /// rad/s: "at rest" means every |d(q − q_d)/dt| below this (from a 0.1 s low-pass) and the
   /// deviation below the threshold.
   double rest_rate = 0.002;
@@ -44,6 +46,19 @@ struct SupervisorSettings {
   /// impedance law against the arm's inertia and joint damping), so a fast reach is not taken for
   /// a push. The controller feeds the prediction in the constrained behaviour.
   bool expect_lag = true;
+  /// N·m: the dry friction a joint may hold at rest or meet in motion without anyone touching it.
+  /// The controller weighs a joint whose threshold torque (threshold × its reference stiffness)
+  /// is below friction_torque / 0.8 so that friction alone uses at most 80 % of it (on the Panda:
+  /// joint 7, 0.6 → 1.25 N·m). 0: no such weighting.
+  double friction_torque = 1.0;
+  /// W: the free behaviour ends only once nobody drives the arm: the power the joint springs
+  /// take in, q̇ᵀ K_qp (q − q_d) (set_motion(), low-passed over 0.2 s), below this. A person
+  /// dragging the arm does positive work on it (q leads q_d); the arm settling onto its reference
+  /// on its own does none. A person still pulling slowly is not let go of (issue 12.3).
+  /// inf (default): the deviation alone decides; the free behaviour creeps on its own at about
+  /// 1 mm/s (1–3 mW) and a gravity residual drives it like a person would, so on by default it
+  /// kept lift free after the release (docs/controller.md, "Slow pulls").
+  double release_power = std::numeric_limits<double>::infinity();
   /// True when the thresholds are finite, 0 ≤ release < threshold, the dwells ≥ 0,
   /// offset_time, rest_rate and offset_limit ≥ 0.
   bool valid() const;
@@ -82,6 +97,10 @@ class ComplianceSupervisor {
   /// Back to constrained with the dwell timers and the offset cleared and the history kept;
   /// starts an identification window.
   void reset();
+  /// The power the person puts into the joint springs this tick (W); low-passed for the release.
+  void set_motion(double dt, double power);
+  /// The low-passed power of set_motion().
+  double motion() const { return motion_; }
   /// Starts an identification window (an announced grasp or payload change; the caller vouches
   /// that nobody touches the arm meanwhile). Ignored in the free behaviour.
   void identify();
@@ -129,6 +148,7 @@ class ComplianceSupervisor {
   Eigen::VectorXd base_;          // o_id, weighted: the identified centre of the offset
   double identify_left_ = 0.0;    // s left of the identification window
   double deviation_ = 0.0;
+  double motion_ = 0.0;  // low-passed power into the springs (W)
 };
 
 }  // namespace ahqp::controller

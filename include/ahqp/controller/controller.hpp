@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/gravity_estimator.hpp>
 #include <ahqp/controller/measurement_filter.hpp>
 #include <ahqp/controller/stack.hpp>
 #include <ahqp/controller/tick_status.hpp>
@@ -65,6 +66,9 @@ struct ControllerSettings : ControllerTunables {
   /// Controlled frame (robot frame id); -1 uses the model's tool frame.
   int frame = -1;
   SupervisorSettings supervisor;
+  /// The gravity-error estimate added to g(q) in (5) (docs/controller.md, "Gravity-error
+  /// estimate"); enabled by default.
+  GravityEstimatorSettings gravity_estimate;
   solver::HlspSettings solver;
 
   /// Checks everything for n joints (empty gains pass: the Controller takes the model's).
@@ -176,6 +180,9 @@ class Controller {
   const Stack& stack() const { return stack_; }
   ComplianceSupervisor& supervisor() { return supervisor_; }
   const ComplianceSupervisor& supervisor() const { return supervisor_; }
+  /// The gravity-error estimate Δĝ(q) that (5) adds to the model's g(q).
+  GravityEstimator& gravity_estimate() { return gravity_; }
+  const GravityEstimator& gravity_estimate() const { return gravity_; }
   /// The settings in use. Read-only: dt, frame, supervisor and solver were copied into the
   /// controller's parts at construction; change the supervisor's through supervisor() and the
   /// tunable settings through tunable().
@@ -233,7 +240,9 @@ class Controller {
   ControllerSettings settings_;
   ComplianceSupervisor supervisor_;
   MeasurementFilter measurement_filter_;  // q̂ for the rows, the supervisor and (5)
-  TrackingLag lag_;  // the q − q_d the reference motion explains (supervisor)
+  TrackingLag lag_;                   // the q − q_d the reference motion explains (supervisor)
+  GravityEstimator gravity_;          // Δĝ(q): the model's gravity error (payload, masses)
+  double gravity_freeze_left_ = 0.0;  // s of the estimate's freeze after a contact
   std::vector<solver::HlspProblem> problems_;  // two: the placement in use and the requested one
   std::vector<solver::HlspSolver> solvers_;
   int slot_ = 0;  // index of the placement in use in problems_/solvers_

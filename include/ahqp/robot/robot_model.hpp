@@ -64,6 +64,18 @@ class RobotModel {
   /// The armature (reflected motor inertia, kg·m²) of each controlled joint, as in H(q).
   Eigen::VectorXd joint_armature() const;
 
+  /// The body controlled joint i moves (0 ≤ i < n): its frame id (a body frame), and the mass
+  /// that moves with joint i but not with joint i + 1 (the body and the bodies fixed to it, kg)
+  /// with the body's own centre of mass and the joint's axis (unit) in its frame, from the file
+  /// (no payload).
+  struct JointBody {
+    int frame = -1;
+    double mass = 0.0;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  };
+  JointBody joint_body(int i) const;
+
   /// Id of a frame: a site name first, else a body name. Throws ModelError when unknown.
   int frame_id(std::string_view name) const;
   /// Id or -1 when unknown (never throws).

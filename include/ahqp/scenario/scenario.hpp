@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/gravity_estimator.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
 #include <ahqp/sim/plant_settings.hpp>
@@ -50,6 +51,7 @@ struct ControllerSection {
   double joint_limits_scale = 1.0;   ///< factor on q̇, q̈, q⃛ limits in the hard level
   double torque_limits_scale = 1.0;  ///< factor on τ_max in (19); 0 leaves (19) out
   controller::SupervisorSettings supervisor;
+  controller::GravityEstimatorSettings gravity_estimate;  ///< docs/controller.md
   /// s, ControllerSettings::measurement_filter_time (0: the measured q as read)
   double measurement_filter_time = 0.02;
 };
