@@ -26,6 +26,8 @@
 #include <initializer_list>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace ahqp::io {
 namespace {
@@ -420,7 +422,8 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
   const int n = model.num_joints();
   r.require_map(root, "(document)");
   r.check_keys(root, "",
-               {"layout", "m", "dt", "fade_time", "gains", "supervisor", "tasks", "levels"});
+               {"layout", "m", "dt", "fade_time", "gains", "supervisor", "gravity_estimate",
+                "tasks", "levels"});
   ControllerConfig config;
   controller::ControllerSettings& settings = config.settings;
   tasks::VariableLayout layout{tasks::Layout::kAugmented, n, 6};
@@ -507,6 +510,10 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
   }
   if (root["supervisor"])
     detail::read_supervisor(r, root["supervisor"], "supervisor", settings.supervisor);
+  if (root["gravity_estimate"]) {
+    detail::read_gravity_estimate(r, root["gravity_estimate"], "gravity_estimate",
+                                  settings.gravity_estimate);
+  }
 
   if (!root["tasks"] && !root["levels"]) {
     controller::DefaultStackOptions options;
@@ -607,10 +614,10 @@ ControllerConfig parse_checked(const std::string& yaml, const std::string& sourc
 
 void detail::read_supervisor(const Reader& r, const YAML::Node& node, const std::string& field,
                              controller::SupervisorSettings& s) {
-  r.check_keys(
-      node, field,
-      {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time", "rest_rate",
-       "offset_limit", "expect_lag", "identify_time", "identify_tau", "identify_limit"});
+  r.check_keys(node, field,
+               {"enabled", "threshold", "release", "dwell_on", "dwell_off", "offset_time",
+                "rest_rate", "offset_limit", "expect_lag", "identify_time", "identify_tau",
+                "identify_limit", "friction_torque", "release_power"});
   const auto at = [&](const char* key) { return field + "." + key; };
   if (node["enabled"]) s.enabled = r.boolean(node["enabled"], at("enabled"));
   if (node["expect_lag"]) s.expect_lag = r.boolean(node["expect_lag"], at("expect_lag"));
@@ -623,10 +630,48 @@ void detail::read_supervisor(const Reader& r, const YAML::Node& node, const std:
                                    {"offset_limit", &s.offset_limit},
                                    {"identify_time", &s.identify_time},
                                    {"identify_tau", &s.identify_tau},
-                                   {"identify_limit", &s.identify_limit}}) {
+                                   {"identify_limit", &s.identify_limit},
+                                   {"friction_torque", &s.friction_torque},
+                                   {"release_power", &s.release_power}}) {
     if (node[key]) *value = r.number(node[key], at(key), 0.0);
   }
   if (!s.valid()) r.fail(node, field, "expected 0 <= release < threshold");
+}
+
+void detail::read_gravity_estimate(const Reader& r, const YAML::Node& node,
+                                   const std::string& field,
+                                   controller::GravityEstimatorSettings& v) {
+  r.check_keys(node, field,
+               {"enabled", "observer_gain", "identify_time", "identify_forget", "identify_at_grasp",
+                "learn_in_motion", "learn_distance", "learn_acceleration", "noise", "mass_fraction",
+                "payload_mass", "payload_reach", "payload_offset", "friction_torque",
+                "limit_fraction", "freeze_level", "freeze_time"});
+  const auto at = [&](const char* key) { return field + "." + key; };
+  if (node["enabled"]) v.enabled = r.boolean(node["enabled"], at("enabled"));
+  if (node["learn_in_motion"])
+    v.learn_in_motion = r.boolean(node["learn_in_motion"], at("learn_in_motion"));
+  if (node["identify_at_grasp"])
+    v.identify_at_grasp = r.boolean(node["identify_at_grasp"], at("identify_at_grasp"));
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"observer_gain", &v.observer_gain},
+        {"identify_time", &v.identify_time},
+        {"identify_forget", &v.identify_forget},
+        {"mass_fraction", &v.mass_fraction},
+        {"payload_mass", &v.payload_mass},
+        {"payload_reach", &v.payload_reach},
+        {"payload_offset", &v.payload_offset},
+        {"friction_torque", &v.friction_torque},
+        {"limit_fraction", &v.limit_fraction},
+        {"freeze_level", &v.freeze_level},
+        {"freeze_time", &v.freeze_time}}) {
+    if (node[key]) *value = r.number(node[key], at(key), 0.0);
+  }
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"learn_distance", &v.learn_distance},
+        {"learn_acceleration", &v.learn_acceleration},
+        {"noise", &v.noise}}) {
+    if (node[key]) *value = r.number_above(node[key], at(key), 0.0);
+  }
 }
 
 void detail::read_controller_section(
@@ -639,7 +684,7 @@ void detail::read_controller_section(
       node, "controller",
       {"m", "K_qp", "K_qd", "clik_gain", "target", "posture_gain", "regularisation", "yield_gain",
        "yield", "fade_time", "box", "xdot_max", "xddot_max", "joint_limits_scale",
-       "torque_limits_scale", "supervisor", "measurement_filter_time"});
+       "torque_limits_scale", "supervisor", "measurement_filter_time", "gravity_estimate"});
   if (node["m"]) {
     const double m = r.number(node["m"], "controller.m");
     if (m != 3.0 && m != 6.0) r.fail(node["m"], "controller.m", "must be 3 or 6");
@@ -737,6 +782,9 @@ void detail::read_controller_section(
   if (const YAML::Node sup = node["supervisor"]) {
     detail::read_supervisor(r, sup, "controller.supervisor", c.supervisor);
   }
+  if (const YAML::Node ge = node["gravity_estimate"]) {
+    detail::read_gravity_estimate(r, ge, "controller.gravity_estimate", c.gravity_estimate);
+  }
 }
 
 ControllerConfig controller_from_section(const ControllerSection& section,
@@ -758,6 +806,7 @@ ControllerConfig controller_from_section(const ControllerSection& section,
       std::make_unique<controller::Stack>(controller::make_default_stack(model, options));
   config.settings.K_qp = section.K_qp;
   config.settings.K_qd = section.K_qd;
+  config.settings.gravity_estimate = section.gravity_estimate;
   config.settings.supervisor = section.supervisor;
   config.settings.measurement_filter_time = section.measurement_filter_time;
   return config;

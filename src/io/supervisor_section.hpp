@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/gravity_estimator.hpp>
 #include <ahqp/io/controller_section.hpp>
 
 #include "../yaml/yaml_reader.hpp"
@@ -18,6 +19,11 @@ namespace ahqp::io::detail {
 /// in the errors ("supervisor", "controller.supervisor"). Throws yaml::Error.
 void read_supervisor(const yaml::Reader& r, const YAML::Node& node, const std::string& field,
                      controller::SupervisorSettings& s);
+
+/// Reads a `gravity_estimate:` mapping (the configuration's and a scenario's
+/// `controller.gravity_estimate:`) into `s`; `field` names it in the errors. Throws yaml::Error.
+void read_gravity_estimate(const yaml::Reader& r, const YAML::Node& node, const std::string& field,
+                           controller::GravityEstimatorSettings& s);
 
 /// A scenario's `controller:` mapping (its compact form, docs/scenarios.md) into `c`, its
 /// supervisor through read_supervisor(). The caller checks what needs its robot:

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/gravity_estimator.hpp>
 #include <ahqp/tasks/cartesian_limits_constraint.hpp>
 #include <ahqp/tasks/target_task.hpp>
 #include <ahqp/tasks/yield_task.hpp>
@@ -30,6 +31,7 @@ struct ControllerSection {
   double joint_limits_scale = 1.0;   ///< factor on q̇, q̈, q⃛ limits in the hard level
   double torque_limits_scale = 1.0;  ///< factor on τ_max in (19); 0 leaves (19) out
   controller::SupervisorSettings supervisor;
+  controller::GravityEstimatorSettings gravity_estimate;  ///< docs/controller.md
   /// s, ControllerSettings::measurement_filter_time (0: the measured q as read)
   double measurement_filter_time = 0.02;
 };

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ahqp/controller/compliance_supervisor.hpp>
+#include <ahqp/controller/gravity_estimator.hpp>
 #include <ahqp/io/controller_section.hpp>
 #include <ahqp/sim/force_impulse.hpp>
 #include <ahqp/sim/human_hand.hpp>
