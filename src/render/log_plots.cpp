@@ -46,6 +46,13 @@ void write_data(const analysis::RunLog& log, const std::filesystem::path& file, 
       put(s.q[j]);
       put(s.q_d[j]);
     }
+    // The person's force norm and the tool speed (central difference of x_a over the kept rows).
+    const std::size_t a = k >= stride ? k - stride : k;
+    const std::size_t b = std::min(count - 1, k + stride);
+    const double span = log.samples[b].t - log.samples[a].t;
+    put(s.f_h.norm());
+    put(span > 0.0 ? (log.samples[b].x_a.head<3>() - log.samples[a].x_a.head<3>()).norm() / span
+                   : 0.0);
     out << '\n';
   }
 }
@@ -152,6 +159,21 @@ std::vector<std::filesystem::path> write_log_plots(const analysis::RunLog& log,
   joint_plot("joint_velocity_ref.png", "desired joint velocity dq_d from the hierarchy",
              "dq_d [rad/s]", 1, -1);
   joint_plot("joint_positions.png", "joint positions q (solid) vs q_d (dashed)", "q [rad]", 2, 3);
+
+  // Issue 12.1: the person's force against the tool speed, when a person touched the tool.
+  const bool person =
+      std::any_of(log.samples.begin(), log.samples.end(),
+                  [](const analysis::RunLogSample& s) { return s.f_h.norm() > 0.0; });
+  if (person) {
+    const int force_column = kColJoints + kPerJoint * n;
+    pngs.push_back(out_dir / "human_force_speed.png");
+    gp << "set output '" << pngs.back().string() << "'\nunset object\nunset arrow\nset title '"
+       << title_prefix
+       << "human force against tool speed (while grasping)'\nset xlabel 'tool speed [m/s]'\n"
+       << "set ylabel '|f_h| [N]'\nplot " << data_file(false) << " u " << force_column + 1 << ":("
+       << "$" << force_column << " > 0 ? $" << force_column
+       << " : 1/0) w p pt 7 ps 0.3 lc rgb '#c0392b' t 'this run'\nunset title\n";
+  }
 
   const std::filesystem::path script = out_dir / "plots.gp";
   std::ofstream(script) << gp.str();

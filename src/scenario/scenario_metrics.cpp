@@ -111,6 +111,72 @@ void interaction_metrics(const Scenario& scenario, const RunResult& run, Json& m
   m["switch_dq_d_jump_radps"] = dq_jump;
 }
 
+// Issue 12.1/12.2 (helper guidance): the person's effort while guiding and where the tool went
+// against the direction of the pull (definitions in docs/scenarios.md).
+void human_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
+  const Series s(run);
+  if (!scenario.human || s.size() < 2 || run.tool_position.size() != run.log.samples.size()) {
+    return;
+  }
+  const sim::HumanHandSettings& h = *scenario.human;
+  const double end = run.log.samples.back().t;
+  const double release = std::min(h.release_time, end);
+  // The guided segment: from the start of the path's first move to when the path was done (or
+  // the release).
+  double start = release;
+  for (std::size_t i = 1; i < h.waypoints.size(); ++i) {
+    if ((h.waypoints[i].p - h.waypoints[i - 1].p).norm() > 1e-9) {
+      start = std::max(h.grasp_time, h.waypoints[i - 1].t);
+      break;
+    }
+  }
+  double done = run.hand_path_end_t >= 0.0 ? run.hand_path_end_t : release;
+  done = std::min(std::max(done, start), release);
+  const long k0 = s.at(start), k1 = s.at(done);
+  const double dt = s.dt();
+  const auto speed = [&](long k) {
+    const long a = std::max(0L, k - 1), b = std::min(s.size() - 1, k + 1);
+    return b > a ? (s.position(b) - s.position(a)).norm() / (static_cast<double>(b - a) * dt) : 0.0;
+  };
+  m["guidance_start_s"] = start;
+  m["guidance_end_s"] = done;
+  if (k1 > k0) {
+    const double mean_force = s.mean_over(k0, k1, [&](long k) { return s.force(k); });
+    const double mean_speed = s.mean_over(k0, k1, speed);
+    m["guidance_force_mean_N"] = mean_force;
+    m["guidance_force_peak_N"] = s.max_over(k0, k1, [&](long k) { return s.force(k); });
+    m["guidance_speed_mean_mps"] = mean_speed;
+    m["guidance_speed_peak_mps"] = s.max_over(k0, k1, speed);
+    m["guidance_apparent_damping_Nspm"] =
+        mean_speed > 0.0 ? Json(mean_force / mean_speed) : Json(nullptr);
+  }
+  // The force the person holds at the end: over the last 0.1 s before the release.
+  const long kr = s.at(release);
+  m["held_force_end_N"] =
+      s.mean_over(std::max(0L, kr - std::lround(0.1 / dt)), kr, [&](long k) { return s.force(k); });
+  // Motion along and across the pull (the path's first to last waypoint), from the grasp: for a
+  // straight pull only (every waypoint within 1 mm of that line).
+  const Eigen::Vector3d pull = h.waypoints.back().p - h.waypoints.front().p;
+  bool straight = pull.norm() > 1e-9;
+  for (const sim::HandWaypoint& w : h.waypoints) {
+    if (!straight) break;
+    const Eigen::Vector3d d = w.p - h.waypoints.front().p;
+    straight = (d - d.dot(pull.normalized()) * pull.normalized()).norm() <= 1e-3;
+  }
+  if (straight) {
+    const Eigen::Vector3d u = pull.normalized();
+    const long kg = std::max(0L, s.at(h.grasp_time) - 1);
+    const auto across = [&](long k) {
+      const Eigen::Vector3d d = s.position(k) - s.position(kg);
+      return (d - d.dot(u) * u).norm();
+    };
+    m["pull_direction"] = vector_json(u);
+    m["lift_along_pull_mm"] = 1e3 * (s.position(kr) - s.position(kg)).dot(u);
+    m["lift_lateral_drift_mm"] = 1e3 * across(kr);
+    m["lift_lateral_drift_max_mm"] = 1e3 * s.max_over(kg, kr + 1, across);
+  }
+}
+
 Json common_metrics(const Scenario& scenario, const RunResult& run) {
   // Every tick's check, made as the run went (the kept log may hold every log_stride-th row only).
   const analysis::LimitCheckReport report =
@@ -181,6 +247,7 @@ Json common_metrics(const Scenario& scenario, const RunResult& run) {
     m["braking_ticks"] = recovery.braking_ticks;
   }
   interaction_metrics(scenario, run, m);
+  human_metrics(scenario, run, m);
   return m;
 }
 

@@ -93,6 +93,19 @@ if(TARGET ahqp_cli)
   endforeach()
 endif()
 
+if(TARGET ahqp_cli)
+  # Issue 12.1: a person who eases off guides the tool along a path (scenarios/panda/guidance.yaml).
+  ahqp_scenario_script_test(scenario_guidance_panda check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/panda/guidance.yaml guidance_panda
+                            -DNAME=guidance)
+  # Issue 12.2: the lift with a softer person's arm (250 N/m) still moves along the pull.
+  ahqp_scenario_script_test(scenario_pull_lift_hand250 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml pull_lift_hand250
+                            -DNAME=lift-pull -DHAND_STIFFNESS=250.0)
+  set_tests_properties(scenario_guidance_panda scenario_pull_lift_hand250
+                       PROPERTIES LABELS scenario TIMEOUT 600)
+endif()
+
 # Off-nominal runs of the shipped scenarios, edited (issue 11): hard pushes and hands, every stack,
 # start states outside the ranges or the box.
 add_executable(test_scenario_safety test_scenario_safety.cpp)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace ahqp::sim {
@@ -97,6 +99,63 @@ TEST(HumanHand, InvalidSettingsNameTheField) {
   s = pull_up_settings();
   s.release_time = 0.1;
   EXPECT_NE(s.validate().find("release_time"), std::string::npos);
+}
+
+// Issue 12.7: the easing-off person waits for a robot that does not follow (the force stays near
+// k · max_lag instead of growing along the path), walks the path at its own pace with a tool that
+// follows, and lets the force decay after the path.
+TEST(HumanHand, EasingHandWaitsForARobotThatDoesNotFollow) {
+  HumanHandSettings s = pull_up_settings();
+  s.model = HandModel::kEasing;
+  s.max_lag = 0.02;
+  s.relax_time = 0.2;
+  s.waypoints = {{1.0, Eigen::Vector3d::Zero()}, {2.0, Eigen::Vector3d(0, 0, 0.2)}};
+  HumanHand stuck(s);
+  const Eigen::Vector3d p0(0.4, 0.0, 0.3);
+  double peak = 0.0;
+  for (int k = 0; k <= 2400; ++k) {
+    const double t = 0.5 + 1e-3 * k;
+    peak = std::max(peak, stuck.force(t, p0, Eigen::Vector3d::Zero()).norm());
+  }
+  // The spring hand would pull 400 N/m · 0.2 m = 80 N; this one stops at the lag it accepts.
+  EXPECT_LE(peak, 400.0 * 0.02 + 1e-6);
+  EXPECT_GT(peak, 0.5 * 400.0 * 0.02);
+  EXPECT_LT(stuck.path_end_time(), 0.0);  // never done: the robot did not follow
+
+  HumanHand followed(s);
+  Eigen::Vector3d p = p0;
+  for (int k = 0; k <= 2500; ++k) {
+    const double t = 0.5 + 1e-3 * k;
+    followed.force(t, p, Eigen::Vector3d::Zero());
+    p = followed.hand_position(t);  // a robot that follows the hand exactly
+  }
+  EXPECT_NEAR(followed.path_end_time(), 2.0, 2e-3);
+  EXPECT_NEAR((p - p0).z(), 0.2, 1e-9);
+  // After the path the set point follows a tool that stayed 10 mm short: the force decays with
+  // relax_time (e^{-1} after 0.2 s).
+  HumanHand relaxing(s);
+  Eigen::Vector3d q = p0;
+  for (int k = 0; k <= 1600; ++k) {
+    const double t = 0.5 + 1e-3 * k;
+    relaxing.force(t, q, Eigen::Vector3d::Zero());
+    q = relaxing.hand_position(t);
+  }
+  const Eigen::Vector3d short_of = q - Eigen::Vector3d(0, 0, 0.01);
+  const double f0 = relaxing.force(2.1001, short_of, Eigen::Vector3d::Zero()).norm();
+  double f = f0;
+  for (int k = 1; k <= 200; ++k)
+    f = relaxing.force(2.1001 + 1e-3 * k, short_of, Eigen::Vector3d::Zero()).norm();
+  EXPECT_NEAR(f / f0, std::exp(-1.0), 0.02);
+}
+
+TEST(HumanHand, EasingSettingsAreChecked) {
+  HumanHandSettings s = pull_up_settings();
+  s.model = HandModel::kEasing;
+  s.max_lag = 0.0;
+  EXPECT_NE(s.validate().find("max_lag"), std::string::npos);
+  s.max_lag = 0.05;
+  s.relax_time = -1.0;
+  EXPECT_NE(s.validate().find("relax_time"), std::string::npos);
 }
 
 }  // namespace

@@ -197,6 +197,51 @@ TEST(YieldTask, RowsRelaxTheJointReferenceTowardTheMeasuredJointsLessTheOffset) 
   EXPECT_LT((rows.A * chi - rows.b - expected).norm(), 1e-12);
 }
 
+// Issue 12.1/12.2: with the joint gains, a wrench held by the joint springs, τ = Jᵀ F, moves the
+// tool along F (not along K_qp⁻¹-distorted joint directions) at the admittance's speed, and the
+// null space of J relaxes at K_y.
+TEST(YieldTask, TheToolMovesAlongTheHeldWrenchAtTheAdmittanceSpeed) {
+  std::mt19937 rng(20);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, limits);
+  Eigen::VectorXd K_qp(7), K_qd(7);
+  K_qp << 600, 600, 600, 600, 250, 150, 50;
+  K_qd.setConstant(20.0);
+  context.dq = context.dq_d_prev;  // no damping torque: the static wrench alone
+  YieldTask task(5.0);
+  YieldSettings settings;
+  settings.filter_time = 0.0;  // the estimate of this tick
+  settings.pseudo_inverse_damping = 1e-6;
+  task.set_settings(settings);
+  task.set_joint_gains(K_qp, K_qd);
+  for (const double force : {3.0, 20.0}) {
+    Vector6d F = Vector6d::Zero();
+    F.head<3>() = force * Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    const Eigen::VectorXd tau = context.J.transpose() * F;
+    // The deflection that holds it, plus a null-space part of J (which holds no wrench).
+    const Eigen::MatrixXd N =
+        Eigen::MatrixXd::Identity(7, 7) -
+        context.J.completeOrthogonalDecomposition().pseudoInverse() * context.J;
+    const Eigen::VectorXd null = N * random_vector(rng, 7, 0.01);
+    context.q = context.q_d_prev + tau.cwiseQuotient(K_qp) + null.cwiseQuotient(K_qp);
+    task.advance(context);
+    EXPECT_LT((task.wrench() - F).norm(), 1e-6 * force);
+    RowBuffers rows(task, layout);
+    rows.write(task, context);
+    const Eigen::VectorXd dq = rows.b / context.dt;  // A = [I Δt 0]
+    const Vector6d xdot = context.J * dq;
+    const double speed =
+        force <= settings.knee_force
+            ? settings.knee_speed * force / settings.knee_force
+            : settings.knee_speed + (force - settings.knee_force) / settings.damping;
+    EXPECT_LT((xdot.head<3>() - speed * F.head<3>().normalized()).norm(), 1e-6) << force;
+    EXPECT_LT(xdot.tail<3>().norm(), 1e-6) << force;
+    // The null-space part relaxes at K_y: N q̇ = K_y N (q − q_d).
+    EXPECT_LT((N * dq - 5.0 * N * (context.q - context.q_d_prev)).norm(), 1e-6);
+  }
+}
+
 TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {
   std::mt19937 rng(20);
   const robot::JointLimits limits = testing::panda_limits();

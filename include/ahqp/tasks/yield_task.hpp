@@ -19,7 +19,7 @@ struct YieldSettings {
   bool cartesian = true;
   double damping = 40.0;     ///< N·s/m above the knee (what a person guiding the tool feels)
   double knee_force = 5.0;   ///< N (about the supervisor's release level at the tool)
-  double knee_speed = 0.01;  ///< m/s at the knee (below it the damping is knee_force/knee_speed)
+  double knee_speed = 0.02;  ///< m/s at the knee (below it the damping is knee_force/knee_speed)
   double angular_damping = 4.0;      ///< N·m·s/rad above the knee
   double knee_moment = 0.5;          ///< N·m
   double knee_angular_speed = 0.02;  ///< rad/s
