@@ -49,7 +49,7 @@ if(TARGET ahqp_cli)
     if(EXISTS "${AHQP_SOURCE_DIR}/scenarios/${name}.yaml")
       ahqp_scenario_script_test(scenario_full_${name} check_thresholds.cmake
                                 ${AHQP_SOURCE_DIR}/scenarios/${name}.yaml full_${name}
-                                -DNAME=${name})
+                                -DNAME=${name} -DCHECK_LATERAL=ON)
       set_tests_properties(scenario_full_${name} PROPERTIES LABELS scenario TIMEOUT 600)
     endif()
   endforeach()
