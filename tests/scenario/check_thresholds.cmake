@@ -10,7 +10,8 @@
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(run_file "${SCENARIO}")
-if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q OR DEFINED PAYLOAD OR DEFINED FRICTIONLOSS)
+if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q OR DEFINED PAYLOAD OR DEFINED FRICTIONLOSS
+   OR DEFINED HAND_STIFFNESS)
   file(READ "${SCENARIO}" text)
   get_filename_component(dir "${SCENARIO}" DIRECTORY)
   string(REPLACE ": ../" ": ${dir}/../" text "${text}")
@@ -33,8 +34,12 @@ if(DEFINED MASS_SCALE OR FRICTION OR DEFINED NOISE_Q OR DEFINED PAYLOAD OR DEFIN
     set(_f "${FRICTIONLOSS}")
     string(APPEND perturbation "  frictionloss: [${_f}, ${_f}, ${_f}, ${_f}, ${_f}, ${_f}, ${_f}]\n")
   endif()
+  if(DEFINED HAND_STIFFNESS)
+    # Issue 12.2: another person's arm (the hand's spring, N/m).
+    string(REGEX REPLACE "\n  stiffness: [0-9.]+\n" "\n  stiffness: ${HAND_STIFFNESS}\n" text "${text}")
+  endif()
   string(REGEX REPLACE "\nplant:\n" "\nplant:\n${perturbation}" perturbed "${text}")
-  if(perturbed STREQUAL text)
+  if(perturbed STREQUAL text AND NOT perturbation STREQUAL "")
     message(FATAL_ERROR "${SCENARIO}: no 'plant:' section to perturb")
   endif()
   set(run_file "${WORK}/${NAME}-perturbed.yaml")
@@ -115,6 +120,24 @@ if(NAME STREQUAL "lift")
   expect(tau_reduction GE 0.8)
   expect(drift_after_release_mm LE 5)
   expect(human_force_ratio GE 5)
+  # Issue 12.2: the person holds at most 5 N at the end; the nominal lift moves along the pull
+  # (CHECK_LATERAL: <= 2 mm across it for its 70-90 mm; given for the Panda's nominal lift only:
+  # the perturbed lifts and the iiwa's are not there yet, 2.5-2.6 mm, docs/controller.md).
+  expect(held_force_end_N LE 5)
+  if(CHECK_LATERAL)
+    expect(lift_lateral_drift_mm LE 2)
+  endif()
+elseif(NAME STREQUAL "lift-pull")
+  # Issue 12.2 with another hand: along the pull, little held at the end.
+  expect(held_force_end_N LE 5)
+  expect(lift_lateral_drift_mm LE 2)
+  expect(drift_after_release_mm LE 5)
+elseif(NAME STREQUAL "guidance")
+  # Issue 12.1: light guidance by a person who eases off, hand force not capped.
+  expect(guidance_force_mean_N LE 15)
+  expect(guidance_force_peak_N LE 35)
+  expect(guidance_speed_mean_mps GE 0.08)
+  expect(held_force_end_N LE 5)
 elseif(NAME STREQUAL "reach-interrupted")
   expect(final_to_release_mm LE 20)
   expect(path_saving_mm GE 300)
