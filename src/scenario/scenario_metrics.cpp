@@ -167,6 +167,9 @@ void model_error_metrics(const Scenario& scenario, const RunResult& run, Json& m
       }
     }
     m["switch_force_N"] = force;
+  }
+}
+
 // Issue 12.1/12.2 (helper guidance): the person's effort while guiding and where the tool went
 // against the direction of the pull (definitions in docs/scenarios.md).
 void human_metrics(const Scenario& scenario, const RunResult& run, Json& m) {
