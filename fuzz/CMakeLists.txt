@@ -45,7 +45,7 @@ endif()
 if(TARGET ahqp::scenario)
   ahqp_add_fuzzer(fuzz_scenario_yaml
     SOURCES fuzz_scenario_yaml.cpp "${AHQP_SOURCE_DIR}/src/scenario/scenario_file.cpp"
-    LIBS ahqp::controller ahqp::sim ahqp::analysis ahqp::render yaml-cpp)
+    LIBS ahqp::io ahqp::controller ahqp::sim ahqp::analysis ahqp::render yaml-cpp)
   target_compile_definitions(fuzz_scenario_yaml PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 endif()
 
