@@ -21,6 +21,7 @@ plant:
 controller:
   box: {min: [0.2, -0.5, 0.05], max: [0.8, 0.5, 0.9]}
   joint_limits_scale: 0.5
+  yield: {cartesian: true}  # the free behaviour's Cartesian admittance (docs/controller.md)
 
 human:
   model: easing

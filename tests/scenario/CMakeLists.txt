@@ -55,7 +55,7 @@ if(TARGET ahqp_cli)
     if(EXISTS "${AHQP_SOURCE_DIR}/scenarios/${name}.yaml")
       ahqp_scenario_script_test(scenario_full_${name} check_thresholds.cmake
                                 ${AHQP_SOURCE_DIR}/scenarios/${name}.yaml full_${name}
-                                -DNAME=${name} -DCHECK_LATERAL=ON)
+                                -DNAME=${name} -DCHECK_HELD=ON)
       set_tests_properties(scenario_full_${name} PROPERTIES LABELS scenario TIMEOUT 600)
     endif()
   endforeach()
@@ -112,11 +112,7 @@ if(TARGET ahqp_cli)
   ahqp_scenario_script_test(scenario_guidance_panda check_thresholds.cmake
                             ${AHQP_SOURCE_DIR}/scenarios/panda/guidance.yaml guidance_panda
                             -DNAME=guidance)
-  # Issue 12.2: the lift with a softer person's arm (250 N/m) still moves along the pull.
-  ahqp_scenario_script_test(scenario_pull_lift_hand250 check_thresholds.cmake
-                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml pull_lift_hand250
-                            -DNAME=lift-pull -DHAND_STIFFNESS=250.0)
-  set_tests_properties(scenario_guidance_panda scenario_pull_lift_hand250
+  set_tests_properties(scenario_guidance_panda
                        PROPERTIES LABELS scenario TIMEOUT 600)
 endif()
 

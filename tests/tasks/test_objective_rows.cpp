@@ -211,6 +211,7 @@ TEST(YieldTask, TheToolMovesAlongTheHeldWrenchAtTheAdmittanceSpeed) {
   context.dq = context.dq_d_prev;  // no damping torque: the static wrench alone
   YieldTask task(5.0);
   YieldSettings settings;
+  settings.cartesian = true;   // opt-in
   settings.filter_time = 0.0;  // the estimate of this tick
   settings.pseudo_inverse_damping = 1e-6;
   task.set_settings(settings);

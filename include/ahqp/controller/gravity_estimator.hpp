@@ -30,12 +30,12 @@ struct GravityEstimatorSettings {
   /// and the window learned that contact as load (an item was lost).
   bool identify_at_grasp = false;
   /// Outside the windows the estimate may learn while the reference moves (never at rest), one
-  /// observation of full weight per learn_distance (rad) of travel (‖Δq_d‖∞). Off by default: on,
-  /// lift with masses ×1.5 met its lift figures (73 mm, τ reduction ≥ 0.8; off: 64.5 mm, 0.77),
-  /// but in reach-interrupted the person who grasps during the reach was partly learned and the
+  /// observation of full weight per learn_distance (rad) of travel (‖Δq_d‖∞). On by default with
+  /// 0.05 rad: with it off, lift with friction and masses ×1.2 lifts 69.6 mm (< 70); with
+  /// 0.01 rad the person who grasps during reach-interrupted's reach was partly learned and the
   /// switch's reference jump reached the jerk step (docs/controller.md).
-  bool learn_in_motion = false;
-  double learn_distance = 0.01;
+  bool learn_in_motion = true;
+  double learn_distance = 0.05;
   /// rad/s²: observations during the reference's acceleration are weighed down by
   /// 1 / (1 + ‖q̈_d‖∞ / learn_acceleration) (the inertia errors show in the observer then).
   double learn_acceleration = 1.0;

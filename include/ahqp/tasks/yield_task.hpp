@@ -15,8 +15,10 @@ namespace ahqp::tasks {
 ///   |F| > knee_force:  v = knee_speed + (|F| − knee_force) / damping.
 struct YieldSettings {
   /// On: the admittance below drives the range of J, K_y the null space. Off: the joint yield
-  /// q̇_d = K_y (q − o − q_d) alone (the behaviour before issue 12.1).
-  bool cartesian = true;
+  /// q̇_d = K_y (q − o − q_d) alone (the behaviour before issue 12.1). Off by default for now:
+  /// with it on, two soak runs of one seed in one process differ (an open bug, issue 12 note),
+  /// a stiff wall is left at 1.2 mm/s and the iiwa's disturbance is rate-limited on 4 ticks.
+  bool cartesian = false;
   double damping = 40.0;     ///< N·s/m above the knee (what a person guiding the tool feels)
   double knee_force = 5.0;   ///< N (about the supervisor's release level at the tool)
   double knee_speed = 0.02;  ///< m/s at the knee (below it the damping is knee_force/knee_speed)
