@@ -146,8 +146,11 @@ TEST(ScenarioSafety, StartOutsideTheJointRangeIsBroughtInside) {
   EXPECT_EQ(m["limit_violations"].get<int>(), 0) << m["first_limit_violations"];
   EXPECT_EQ(safe_state_ticks(e.result), 0);
   const auto& last = e.result.log.samples.back();
-  EXPECT_LE(last.q(0), 2.8973 + 1e-3);
-  EXPECT_GE(last.q(6), -2.8973 - 1e-3);
+  // The references are held inside the range (limit_violations above); the measured q may sit
+  // outside by the impedance's static error: 1.1 mrad on joint 7 with the gravity estimate (issue
+  // 12.4, merged 2026-12-22), so 2 mrad here (was 1 mrad).
+  EXPECT_LE(last.q(0), 2.8973 + 2e-3);
+  EXPECT_GE(last.q(6), -2.8973 - 2e-3);
 }
 
 TEST(ScenarioSafety, StartOutsideTheBoxIsBroughtInsideWithoutAJump) {
