@@ -1,5 +1,6 @@
 // YAML configuration: the shipped example loads and runs; each kind of mistake is an error that
 // names the file, the line and what was expected.
+#include "config_error_support.hpp"
 #include "panda_fixture.hpp"
 
 #include <ahqp/controller/cartesian_stiffness.hpp>
@@ -15,15 +16,7 @@ namespace ahqp::io {
 namespace {
 
 using controller::testing::panda;
-
-std::string error_of(const std::string& yaml) {
-  try {
-    parse_controller_config(yaml, "stack.yaml", panda());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 TEST(ControllerConfig, ShippedExampleBuildsTheDefaultStackAndRuns) {
   ControllerConfig config =

@@ -2,6 +2,7 @@
 // YAML writes the same rows as the same task built in code, its mistakes name FILE:LINE:COL, and
 // the tasks the controller acts on are found through a checked interface (a wrong id is refused).
 #include "../tasks/task_test_support.hpp"
+#include "config_error_support.hpp"
 #include "panda_fixture.hpp"
 
 #include <ahqp/io/controller_config.hpp>
@@ -38,6 +39,7 @@ namespace ahqp::io {
 namespace {
 
 using controller::testing::panda;
+using testing::error_of;
 
 // One task type: its YAML entry (in the tasks list, without name) and the same task in code.
 struct Case {
@@ -297,15 +299,6 @@ TEST(TaskTypes, TheComparisonSeesAChangedParameter) {
   const Rows a = rows_of(config.stack->task(config.stack->find_task("t")), 1);
   const Rows b = rows_of(*c.make(), 1);
   EXPECT_NE(a.b, b.b);
-}
-
-std::string error_of(const std::string& yaml) {
-  try {
-    parse_controller_config(yaml, "stack.yaml", panda());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(TaskTypes, MistakesInTheNewTypesNameTheFileLineAndColumn) {
