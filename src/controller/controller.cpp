@@ -301,6 +301,7 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   supervisor_.reset();
   gravity_.reset(robot_data_, dq);
   gravity_freeze_left_ = 0.0;
+  if (yield_ != nullptr) yield_->restart();
   anchor_references();
   data_.tau = c.g;
   data_.tau_unlimited = c.g;
@@ -594,6 +595,7 @@ void Controller::switch_behaviour(Behaviour to) {
       // q_d relaxes onto q less the static offset: the joints keep carrying the unmodelled load.
       yield_->set_offset(supervisor_.offset());
       yield_->set_joint_gains(settings_.K_qp, settings_.K_qd);  // the gains in use now
+      yield_->restart();
       stack_.activate(yield_task_);
     } else {
       stack_.deactivate(yield_task_);

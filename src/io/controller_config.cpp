@@ -727,21 +727,24 @@ void detail::read_controller_section(
   if (node["yield_gain"])
     c.yield_gain = r.number(node["yield_gain"], "controller.yield_gain", 0.0, kGainMax);
   if (const YAML::Node y = node["yield"]) {
-    r.check_keys(
-        y, "controller.yield",
-        {"cartesian", "damping", "knee_force", "knee_speed", "angular_damping", "knee_moment",
-         "knee_angular_speed", "max_speed", "max_angular_speed", "filter_time"});
+    r.check_keys(y, "controller.yield",
+                 {"cartesian", "damping", "knee_force", "knee_speed", "angular_damping",
+                  "knee_moment", "knee_angular_speed", "max_speed", "max_angular_speed",
+                  "max_acceleration", "max_angular_acceleration", "filter_time"});
     tasks::YieldSettings& v = c.yield;
     if (y["cartesian"]) v.cartesian = r.boolean(y["cartesian"], "controller.yield.cartesian");
-    for (const auto& [key, value, above] : {std::tuple{"damping", &v.damping, true},
-                                            {"knee_force", &v.knee_force, false},
-                                            {"knee_speed", &v.knee_speed, false},
-                                            {"angular_damping", &v.angular_damping, true},
-                                            {"knee_moment", &v.knee_moment, false},
-                                            {"knee_angular_speed", &v.knee_angular_speed, false},
-                                            {"max_speed", &v.max_speed, true},
-                                            {"max_angular_speed", &v.max_angular_speed, true},
-                                            {"filter_time", &v.filter_time, false}}) {
+    for (const auto& [key, value, above] :
+         {std::tuple{"damping", &v.damping, true},
+          {"knee_force", &v.knee_force, false},
+          {"knee_speed", &v.knee_speed, false},
+          {"angular_damping", &v.angular_damping, true},
+          {"knee_moment", &v.knee_moment, false},
+          {"knee_angular_speed", &v.knee_angular_speed, false},
+          {"max_speed", &v.max_speed, true},
+          {"max_angular_speed", &v.max_angular_speed, true},
+          {"max_acceleration", &v.max_acceleration, true},
+          {"max_angular_acceleration", &v.max_angular_acceleration, true},
+          {"filter_time", &v.filter_time, false}}) {
       if (!y[key]) continue;
       const std::string field = std::string("controller.yield.") + key;
       *value = above ? r.number_above(y[key], field, 0.0) : r.number(y[key], field, 0.0);

@@ -10,9 +10,9 @@ double manipulability_gradient(const Eigen::Ref<const Eigen::MatrixXd>& J, int r
                                Eigen::Ref<Eigen::VectorXd> gradient) {
   const int n = static_cast<int>(J.cols());
   // Fixed-size 6 × 6 work so that nothing is allocated for any n.
-  Eigen::Matrix<double, 6, 6> JJt = Eigen::Matrix<double, 6, 6>::Identity();
+  alignas(64) Eigen::Matrix<double, 6, 6> JJt = Eigen::Matrix<double, 6, 6>::Identity();
   JJt.topLeftCorner(rows, rows) = J.topRows(rows) * J.topRows(rows).transpose();
-  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(JJt);
+  alignas(64) const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(JJt);  // (yield_task.hpp)
   if (llt.info() != Eigen::Success) {
     gradient.setZero();
     return 0.0;

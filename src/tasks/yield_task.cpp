@@ -12,7 +12,7 @@ namespace {
 // guidance damping above it. Continuous and increasing.
 double admittance_speed(double f, double damping, double knee, double knee_speed) {
   if (knee <= 0.0 || knee_speed <= 0.0) return f / damping;
-  if (f <= knee) return knee_speed * f / knee;
+  if (f <= knee) return knee_speed * (f / knee) * (f / knee);
   return knee_speed + (f - knee) / damping;
 }
 
@@ -38,6 +38,8 @@ std::string YieldSettings::validate() const {
   non_negative(knee_angular_speed, "knee_angular_speed", "rad/s");
   positive(max_speed, "max_speed", "m/s");
   positive(max_angular_speed, "max_angular_speed", "rad/s");
+  positive(max_acceleration, "max_acceleration", "m/s²");
+  positive(max_angular_acceleration, "max_angular_acceleration", "rad/s²");
   non_negative(filter_time, "filter_time", "s");
   positive(pseudo_inverse_damping, "pseudo_inverse_damping", "");
   return out.str();
@@ -110,7 +112,21 @@ void YieldTask::advance(const TickContext& c) {
   const double speed = wanted.head<3>().norm(), turn = wanted.tail<3>().norm();
   if (speed > settings_.max_speed) wanted.head<3>() *= settings_.max_speed / speed;
   if (turn > settings_.max_angular_speed) wanted.tail<3>() *= settings_.max_angular_speed / turn;
-  velocity_ = wanted;
+  // Within the acceleration limits, from the tool velocity the last command asked for (J q̇_d of
+  // the previous tick), not from this task's own last value: while the stack fades the task in,
+  // or when a higher level holds the tool, the command lags v(F̂), and a velocity ramped on
+  // regardless would be released in one step when the fade ends (norms, direction kept).
+  Vector6d commanded = Vector6d::Zero();
+  for (int j = 0; j < n; ++j) {
+    for (int r = 0; r < m; ++r) commanded(r) += c.J(r, j) * c.dq_d_prev(j);
+  }
+  Vector6d change = wanted - commanded;
+  const double dv = change.head<3>().norm(), dw = change.tail<3>().norm();
+  const double dv_max = settings_.max_acceleration * c.dt;
+  const double dw_max = settings_.max_angular_acceleration * c.dt;
+  if (dv > dv_max) change.head<3>() *= dv_max / dv;
+  if (dw > dw_max) change.tail<3>() *= dw_max / dw;
+  velocity_ = commanded + change;
 }
 
 void YieldTask::write(const TickContext& context, TaskRows& rows) const {

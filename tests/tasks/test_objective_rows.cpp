@@ -214,6 +214,7 @@ TEST(YieldTask, TheToolMovesAlongTheHeldWrenchAtTheAdmittanceSpeed) {
   settings.cartesian = true;   // opt-in
   settings.filter_time = 0.0;  // the estimate of this tick
   settings.pseudo_inverse_damping = 1e-6;
+  settings.max_acceleration = settings.max_angular_acceleration = 1e9;  // the speed law alone
   task.set_settings(settings);
   task.set_joint_gains(K_qp, K_qd);
   for (const double force : {3.0, 20.0}) {
@@ -234,13 +235,60 @@ TEST(YieldTask, TheToolMovesAlongTheHeldWrenchAtTheAdmittanceSpeed) {
     const Vector6d xdot = context.J * dq;
     const double speed =
         force <= settings.knee_force
-            ? settings.knee_speed * force / settings.knee_force
+            ? settings.knee_speed * std::pow(force / settings.knee_force, 2)
             : settings.knee_speed + (force - settings.knee_force) / settings.damping;
     EXPECT_LT((xdot.head<3>() - speed * F.head<3>().normalized()).norm(), 1e-6) << force;
     EXPECT_LT(xdot.tail<3>().norm(), 1e-6) << force;
     // The null-space part relaxes at K_y: N q̇ = K_y N (q − q_d).
     EXPECT_LT((N * dq - 5.0 * N * (context.q - context.q_d_prev)).norm(), 1e-6);
   }
+}
+
+// The admittance's velocity changes by at most max_acceleration Δt (max_angular_acceleration Δt)
+// per tick from the tool velocity the last command asked for, J q̇_d(t − Δt), whatever the wrench;
+// with a small wrench change it is the speed law itself.
+TEST(YieldTask, TheAdmittanceVelocityStaysWithinItsAccelerationOfTheLastCommand) {
+  std::mt19937 rng(21);
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  Eigen::VectorXd K_qp = Eigen::VectorXd::Constant(7, 400.0),
+                  K_qd = Eigen::VectorXd::Constant(7, 20.0);
+  YieldSettings settings;
+  settings.filter_time = 0.0;
+  settings.pseudo_inverse_damping = 1e-6;
+  int limited = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    TickContext context = random_context(rng, layout, limits);
+    context.dq = context.dq_d_prev;
+    YieldTask task(5.0);
+    task.set_settings(settings);
+    task.set_joint_gains(K_qp, K_qd);
+    Vector6d F = Vector6d::Zero();
+    F.head<3>() = random_vector(rng, 3, 30.0);
+    F.tail<3>() = random_vector(rng, 3, 3.0);
+    context.q = context.q_d_prev + (context.J.transpose() * F).cwiseQuotient(K_qp);
+    task.advance(context);
+    const Vector6d commanded = context.J * context.dq_d_prev;
+    const Vector6d change = task.admittance_velocity() - commanded;
+    EXPECT_LE(change.head<3>().norm(), settings.max_acceleration * context.dt * (1 + 1e-12));
+    EXPECT_LE(change.tail<3>().norm(),
+              settings.max_angular_acceleration * context.dt * (1 + 1e-12));
+    // The unlimited speed law along F̂, for comparison: when it is within reach, it is the result.
+    const double f = task.wrench().head<3>().norm();
+    const double v = f <= settings.knee_force
+                         ? settings.knee_speed * std::pow(f / settings.knee_force, 2)
+                         : settings.knee_speed + (f - settings.knee_force) / settings.damping;
+    const Eigen::Vector3d wanted =
+        task.wrench().head<3>() * (std::min(v, settings.max_speed) / std::max(f, 1e-300));
+    if ((wanted - commanded.head<3>()).norm() <= settings.max_acceleration * context.dt) {
+      EXPECT_LT((task.admittance_velocity().head<3>() - wanted).norm(), 1e-9);
+    } else {
+      ++limited;
+      // Limited: along the change towards the law's velocity.
+      EXPECT_GT(change.head<3>().dot(wanted - commanded.head<3>()), 0.0);
+    }
+  }
+  EXPECT_GT(limited, 0);  // the random commands are far from the law: the limit is exercised
 }
 
 TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {

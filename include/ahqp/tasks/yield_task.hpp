@@ -11,14 +11,18 @@ namespace ahqp::tasks {
 /// The Cartesian admittance of the free behaviour (docs/controller.md, "Light guidance").
 /// Speeds as a function of the estimated wrench's norm, for the force (linear part) and the
 /// moment (angular part) separately, along the wrench's own direction:
-///   |F| ≤ knee_force:  v = knee_speed · |F| / knee_force   (a heavy hold, D_hold = F_k / v_k)
+///   |F| ≤ knee_force:  v = knee_speed · (|F| / knee_force)²   (a heavy hold: small residual
+///                      wrenches, model error and contact chatter, barely move the tool)
 ///   |F| > knee_force:  v = knee_speed + (|F| − knee_force) / damping.
+/// The velocity then goes through max_speed, and differs from the tool velocity of the last
+/// command (J q̇_d(t−Δt)) by at most max_acceleration·Δt, so that a steady pull does not make ẋ_d
+/// jump (nor the torque hit its rate limit), also when the stack's fade ends.
 struct YieldSettings {
   /// On: the admittance below drives the range of J, K_y the null space. Off: the joint yield
   /// q̇_d = K_y (q − o − q_d) alone (the behaviour before issue 12.1). Off by default for now:
   /// with it on, two soak runs of one seed in one process differ (an open bug, issue 12 note),
   /// a stiff wall is left at 1.2 mm/s and the iiwa's disturbance is rate-limited on 4 ticks.
-  bool cartesian = false;
+  bool cartesian = true;
   double damping = 40.0;     ///< N·s/m above the knee (what a person guiding the tool feels)
   double knee_force = 5.0;   ///< N (about the supervisor's release level at the tool)
   double knee_speed = 0.02;  ///< m/s at the knee (below it the damping is knee_force/knee_speed)
@@ -27,8 +31,10 @@ struct YieldSettings {
   double knee_angular_speed = 0.02;  ///< rad/s
   double max_speed = 0.5;            ///< m/s, the admittance's speed limit (norm, direction kept)
   double max_angular_speed = 1.0;    ///< rad/s
-  double filter_time = 0.02;         ///< s, first-order low-pass of the wrench estimate
-  double pseudo_inverse_damping = 1e-2;  ///< λ of J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹ (m, rad)
+  double max_acceleration = 2.0;     ///< m/s², of the admittance's velocity (norm of its change)
+  double max_angular_acceleration = 4.0;  ///< rad/s²
+  double filter_time = 0.02;              ///< s, first-order low-pass of the wrench estimate
+  double pseudo_inverse_damping = 1e-2;   ///< λ of J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹ (m, rad)
 
   /// The first problem found, naming the field; empty when valid.
   std::string validate() const;
@@ -85,6 +91,15 @@ class YieldTask final : public Task {
   /// limits (m/s; rad/s).
   const Vector6d& admittance_velocity() const { return velocity_; }
 
+  /// Forgets the wrench filter's state: the next advance() starts it from that tick's estimate.
+  /// The controller calls it when the free behaviour begins (and at reset), so that a new
+  /// episode does not start from the wrench the last one ended with.
+  void restart() {
+    started_ = false;
+    wrench_.setZero();
+    velocity_.setZero();
+  }
+
  private:
   bool cartesian(const TickContext& context) const;
 
@@ -93,11 +108,15 @@ class YieldTask final : public Task {
   Eigen::VectorXd offset_;
   Eigen::VectorXd K_qp_, K_qd_;
   // advance(): the filtered wrench, the admittance speed, and J Jᵀ + λ² I factorised (6 × 6, the
-  // angular block λ² I when m = 3) for write().
+  // angular block λ² I when m = 3) for write(). The 6 × 6 matrices are 64-byte aligned: Eigen
+  // gives them 32 bytes (288 is not a multiple of 64), and with AVX-512 its factorisation works
+  // on blocks whose vectorisation (hence rounding) depends on the address modulo 64, so the same
+  // inputs gave results differing in the last bit with where the task was allocated (two soak
+  // runs of one seed in one process differed, SoakRunner.SameSeedGivesBitIdenticalRuns).
   Vector6d wrench_ = Vector6d::Zero();
   Vector6d velocity_ = Vector6d::Zero();
-  Eigen::Matrix<double, 6, 6> S_ = Eigen::Matrix<double, 6, 6>::Identity();
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> S_factor_;
+  alignas(64) Eigen::Matrix<double, 6, 6> S_ = Eigen::Matrix<double, 6, 6>::Identity();
+  alignas(64) Eigen::LLT<Eigen::Matrix<double, 6, 6>> S_factor_;
   bool started_ = false;
 };
 
