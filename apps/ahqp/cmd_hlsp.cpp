@@ -58,7 +58,9 @@ int run_solve(const std::string& path) {
                         {"violation", v},
                         {"active_rows", level.active_rows},
                         {"iterations", level.iterations},
-                        {"rank", level.rank}});
+                        {"rank", level.rank},
+                        {"restarted_cold", level.restarted_cold},
+                        {"kept_factorisation", level.kept_factorisation}});
     }
     out["violation"] = violation;
     out["iterations"] = result.iterations;

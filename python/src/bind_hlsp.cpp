@@ -51,6 +51,8 @@ py::dict result_dict(const HlspResult& result, const HlspProblem& problem) {
     entry["active_rows"] = level.active_rows;
     entry["iterations"] = level.iterations;
     entry["rank"] = level.rank;
+    entry["restarted_cold"] = level.restarted_cold;
+    entry["kept_factorisation"] = level.kept_factorisation;
     levels.append(entry);
   }
   out["violation"] = violation;
@@ -139,10 +141,13 @@ void apply_settings(HlspSettings& s, const py::kwargs& kwargs) {
       s.warm_start = py::cast<bool>(value);
     } else if (name == "warm_changes_per_row") {
       s.warm_changes_per_row = py::cast<int>(value);
+    } else if (name == "keep_factorisation") {
+      s.keep_factorisation = py::cast<bool>(value);
     } else {
       throw py::type_error("unknown solver setting '" + name +
                            "' (expected max_iterations, rank_tolerance, feasibility_tolerance, "
-                           "dual_tolerance, warm_start or warm_changes_per_row)");
+                           "dual_tolerance, warm_start, warm_changes_per_row or "
+                           "keep_factorisation)");
     }
   }
   if (s.validate() != solver::HlspError::kNone) {
@@ -158,6 +163,7 @@ py::dict settings_dict(const HlspSettings& s) {
   out["dual_tolerance"] = s.dual_tolerance;
   out["warm_start"] = s.warm_start;
   out["warm_changes_per_row"] = s.warm_changes_per_row;
+  out["keep_factorisation"] = s.keep_factorisation;
   return out;
 }
 
@@ -390,7 +396,9 @@ A solver that keeps its workspace (allocated once, for the capacity given) and i
     Solver(n, levels, **settings)      # capacity (n, [(max_eq, max_ineq, max_bounds), ...])
 
 settings: max_iterations, rank_tolerance, feasibility_tolerance, dual_tolerance, warm_start,
-warm_changes_per_row (docs/solver.md). solve(problem) on a Problem reads its storage in place (no
+warm_changes_per_row, keep_factorisation (docs/solver.md). Each entry of the result's "levels"
+also says whether the anti-cycling guard restarted that level cold ("restarted_cold") and whether
+its warm start updated the hard factorisation kept from the level above ("kept_factorisation"). solve(problem) on a Problem reads its storage in place (no
 copy) and releases the GIL while it runs.)doc")
       .def(py::init([](const HlspProblem& p, const py::kwargs& kw) {
              return std::make_unique<PySolver>(p.capacity(), kw);
@@ -448,7 +456,7 @@ the capacity).)doc")
       py::arg("path"), R"doc(
 Solves an hlsp-v1 file as `ahqp hlsp solve FILE` does and returns its fields: status, x (numpy),
 violation (numpy, one per level), iterations, solve_us, levels (name, violation, active_rows,
-iterations, rank). Raises HlspError with the CLI's message.)doc");
+iterations, rank, restarted_cold, kept_factorisation). Raises HlspError with the CLI's message.)doc");
   h.def(
       "_solve_json_text",
       [](const std::string& text, const std::string& source) {

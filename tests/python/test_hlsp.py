@@ -204,5 +204,63 @@ class SolverObject(unittest.TestCase):
             ahqp.hlsp.Solver(problem, no_such_setting=1)
 
 
+class KeptFactorisation(unittest.TestCase):
+    """HlspSettings::keep_factorisation and LevelReport::kept_factorisation through the module:
+    warm-started ticks of a shipped sequence, with the setting on and off, against the ticks'
+    reference solutions (agreed by independent solvers) and the CLI's report of the same tick."""
+
+    def ticks(self, count):
+        path = os.path.join(PROBLEMS, "sequences", "scaling-n60.json")
+        with open(path) as f:
+            sequence = json.load(f)
+        return [dict(tick, format="hlsp-v1", n=sequence["n"]) for tick in sequence["ticks"][:count]]
+
+    def test_the_setting_turns_the_kept_factorisation_off_and_the_report_says_so(self):
+        ticks = self.ticks(8)
+        first = ahqp.hlsp.Problem.from_dict(ticks[0])
+        kept = ahqp.hlsp.Solver(first)
+        plain = ahqp.hlsp.Solver(first, keep_factorisation=False)
+        self.assertTrue(kept.settings["keep_factorisation"])
+        self.assertFalse(plain.settings["keep_factorisation"])
+        kept_levels = 0
+        for tick in ticks:
+            a, b = kept.solve(tick), plain.solve(tick)
+            reference = np.array(tick["reference"]["x"])
+            scale = max(1.0, np.abs(reference).max())
+            for result in (a, b):
+                self.assertEqual(result["status"], "optimal")
+                np.testing.assert_allclose(result["x"], reference, rtol=0, atol=1e-8 * scale)
+                for level in result["levels"]:
+                    self.assertIsInstance(level["kept_factorisation"], bool)
+                    self.assertIsInstance(level["restarted_cold"], bool)
+            self.assertFalse(any(level["kept_factorisation"] for level in b["levels"]))
+            # Level 0 has no level above it to keep a factorisation from.
+            self.assertFalse(a["levels"][0]["kept_factorisation"])
+            kept_levels += sum(level["kept_factorisation"] for level in a["levels"])
+        # The soft-inequality level fixes two rows, so the last level starts from the kept
+        # factorisation on the warm ticks (docs/solver.md, "Kept factorisation").
+        self.assertGreater(kept_levels, 0)
+        # Turned off through the settings setter, the same solver stops keeping it.
+        kept.settings = {"keep_factorisation": False}
+        self.assertFalse(kept.settings["keep_factorisation"])
+        again = kept.solve(ticks[-1])
+        self.assertFalse(any(level["kept_factorisation"] for level in again["levels"]))
+        np.testing.assert_allclose(again["x"], ticks[-1]["reference"]["x"], rtol=0, atol=1e-8 * scale)
+
+    def test_a_cold_solve_reports_what_the_cli_reports(self):
+        tick = self.ticks(1)[0]
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "tick.json")
+            with open(path, "w") as f:
+                json.dump(tick, f)
+            code, expected, err = cli_solve(path)
+            self.assertEqual(code, 0, err)
+            got = ahqp.hlsp.solve_file(path)
+        for a, b in zip(got["levels"], expected["levels"]):
+            self.assertEqual(a["kept_factorisation"], b["kept_factorisation"])
+            self.assertEqual(a["restarted_cold"], b["restarted_cold"])
+            self.assertFalse(a["kept_factorisation"])  # a cold solve has nothing kept
+
+
 if __name__ == "__main__":
     unittest.main()
