@@ -5,6 +5,8 @@
 #include "hlsp_workspace.hpp"
 #include "householder_qr.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,6 +17,13 @@ namespace {
 constexpr double kRefineCondition = 1e4;
 // A level that fixes at most this many rows keeps the hard factorisation for the next level.
 constexpr int kKeepRows = 4;
+// The full-rank test of the fixed rows (fixed_rows_span_all) runs from this many free directions
+// on (below, the pivoted QR it replaces is cheaper than the Gram matrix), certifies a smallest
+// squared singular value of the normalised rows of at least kSpanEigenvalue, and after a failure
+// is skipped for kSpanRetry solves of that level.
+constexpr int kSpanMinFree = 16;
+constexpr double kSpanEigenvalue = 1e-8;
+constexpr int kSpanRetry = 8;
 
 // The rotation [u v] ← [u v]·[[c, −s], [s, c]] on two columns of n entries.
 inline void rotate_columns(double* u, double* v, int n, double c, double s) {
@@ -422,6 +431,20 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
     if (keep) fix_rows_keeping_hard(0);
     return;
   }
+  // Fixed rows that span all of R^n fix every free direction: the rank is d, no basis is left to
+  // update, and their projections and pivoted QR are not needed (the last level of a
+  // whole-body stack, a regularisation of every variable, is the common case).
+  if (count >= num_variables_ && d >= kSpanMinFree) {
+    int& skip = gram_skip_[static_cast<std::size_t>(level_)];
+    if (skip > 0) {
+      --skip;
+    } else if (fixed_rows_span_all(count)) {
+      free_ = 0;
+      return;
+    } else {
+      skip = kSpanRetry;
+    }
+  }
   // Any orthonormal basis of the free directions will do. The rotated basis of the level's last
   // factorisation is one, and the least-squares matrix already holds the equality rows in its
   // free columns: only the h hard columns are left to project.
@@ -460,6 +483,50 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
   detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
   for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
+}
+
+// True when the `count` fixed rows of the level (fixed_ids_), each scaled to unit norm as the
+// pivoted QR weighs them, have full column rank n with room to spare: the Cholesky factorisation
+// of their Gram matrix G minus kSpanEigenvalue·I succeeds, so λ_min(G) ≥ kSpanEigenvalue up to
+// the rounding of G and of the factorisation (both below n·count·u·‖G‖ ≤ 1e-11 at n ≤ 200, as
+// ‖G‖ ≤ count). Then σ_min of their projection on any orthonormal basis Z is at least
+// σ_min = √kSpanEigenvalue too, and every step of the pivoted QR of (F Z)ᵀ finds a weighted
+// column norm of at least σ_min / √count, far above rank_tolerance (which is checked): that QR
+// would have found rank d. False otherwise (nothing else is changed). O(n²·count + n³/3), in
+// Eigen's blocked kernels, against O(n·d·count + d²·count) for the projections and the QR.
+bool HlspWorkspace::fixed_rows_span_all(int count) {
+  const int n = num_variables_;
+  const double smallest = std::sqrt(kSpanEigenvalue) / std::sqrt(static_cast<double>(count));
+  if (!(smallest > 100.0 * settings_->rank_tolerance)) return false;
+  const auto A = problem_->level(level_).A();
+  auto rows = gram_rows_.topRows(count);
+  // The equality rows come first in fixed_ids_, in their order: scaled columns of A.
+  int ne = 0;
+  while (ne < count && fixed_ids_[ne] < 0) ++ne;
+  for (int l = 0; l < n; ++l) {
+    const double* a = A.data() + l * A.outerStride();
+    double* out = rows.data() + l * rows.outerStride();
+    for (int c = 0; c < ne; ++c) {
+      const double norm = eq_norm_(-1 - fixed_ids_[c]);
+      out[c] = norm > 0.0 ? a[-1 - fixed_ids_[c]] / norm : 0.0;
+    }
+  }
+  for (int c = ne; c < count; ++c) {
+    const int id = fixed_ids_[c];
+    const double scale = 1.0 / row_norm_(id);
+    if (row_index_[id] >= 0) {
+      rows.row(c).setZero();
+      rows(c, row_index_[id]) = row_coefficient_(id) * scale;
+    } else {
+      rows.row(c) = dense_rows_.col(id).transpose() * scale;
+    }
+  }
+  gram_.triangularView<Eigen::Lower>().setZero();
+  gram_.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
+  gram_.diagonal().array() -= kSpanEigenvalue;
+  Eigen::Ref<Eigen::MatrixXd> gram(gram_);
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> cholesky(gram);
+  return cholesky.info() == Eigen::Success;
 }
 
 // ---------------------------------------------------------------------------------------------

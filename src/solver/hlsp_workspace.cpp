@@ -95,6 +95,9 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   fix_tau_.setZero(std::max(largest_level, 1));
   fix_weight_.setOnes(std::max(largest_level, 1));
   fix_perm_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
+  gram_rows_.setZero(std::max(largest_level, 1), n);
+  gram_.setZero(n, n);
+  gram_skip_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
 
   snapshot_x_.setZero(n);
   snapshot_basis_.setIdentity(n, n);

@@ -95,6 +95,7 @@ class HlspWorkspace {
   void finish_level(int k, LevelReport& report);
   void fix_rows_in_basis(int count, bool hard_factorised);
   bool fix_rows_keeping_hard(int count);
+  bool fixed_rows_span_all(int count);
   bool update_kept_hard(const signed char* warm);
   void report_rows(int k, double x_scale, LevelReport& report) const;
 
@@ -165,6 +166,10 @@ class HlspWorkspace {
   Eigen::MatrixXd fix_qr_;   // n × (largest row count of a level)
   Eigen::VectorXd fix_tau_, fix_weight_;
   std::vector<int> fix_perm_;
+  // The full-rank test of a level's fixed rows (fixed_rows_span_all): the weighted rows
+  // (rows × n), their Gram matrix (n × n), and per level the solves to skip it after it failed.
+  Eigen::MatrixXd gram_rows_, gram_;
+  std::vector<int> gram_skip_;
 
   // The state after the first snapshot_levels_ levels of the last solve (0: none kept): what the
   // next level starts from, the problem and settings it came from, and those levels' reports.

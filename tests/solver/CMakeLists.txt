@@ -18,6 +18,7 @@ ahqp_solver_test(test_solver_invalid_input)
 ahqp_solver_test(test_solver_anti_cycling)
 ahqp_solver_test(test_solver_resumed)
 ahqp_solver_test(test_solver_kept_factorisation)
+ahqp_solver_test(test_solver_fixed_rank)
 
 # The humanoid benchmark's references: certified again by bench/solver/humanoid/certify.py (numpy,
 # scipy), which also checks that perturbed answers are rejected.
