@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 #if defined(__AVX512F__)
@@ -157,6 +158,38 @@ inline void reflect(const double* essential, double tau, double* x, int len) {
   const double s = tau * (x[0] + dot(essential, x + 1, len - 1));
   x[0] -= s;
   for (int i = 1; i < len; ++i) x[i] -= s * essential[i - 1];
+}
+
+/// Cholesky factorisation G = L Lᵀ in place (the lower triangle of the n × n column-major G, ld),
+/// left-looking: each column takes one axpy per column before it. False as soon as a pivot is not
+/// positive (G is then not positive definite to working precision; G is left part-factorised).
+/// Plain loops, four earlier columns a pass: at n ≈ 60 Eigen's LLT spends more time in its
+/// per-column block expressions than in the n³/3 flops.
+inline bool cholesky_lower(double* G, long ld, int n) {
+  for (int j = 0; j < n; ++j) {
+    double* cj = G + j * ld;
+    int k = 0;
+    for (; k + 4 <= j; k += 4) {  // four columns a pass: one load and store of column j for four
+      const double* c0 = G + k * ld;
+      const double* c1 = c0 + ld;
+      const double* c2 = c1 + ld;
+      const double* c3 = c2 + ld;
+      const double l0 = c0[j], l1 = c1[j], l2 = c2[j], l3 = c3[j];
+      for (int i = j; i < n; ++i) cj[i] -= l0 * c0[i] + l1 * c1[i] + l2 * c2[i] + l3 * c3[i];
+    }
+    for (; k < j; ++k) {
+      const double* ck = G + k * ld;
+      const double ljk = ck[j];
+      for (int i = j; i < n; ++i) cj[i] -= ljk * ck[i];
+    }
+    const double pivot = cj[j];
+    if (!(pivot > 0.0)) return false;
+    const double d = std::sqrt(pivot);
+    cj[j] = d;
+    const double inverse = 1.0 / d;
+    for (int i = j + 1; i < n; ++i) cj[i] *= inverse;
+  }
+  return true;
 }
 
 /// Solves U u = rhs in place, U the leading r × r upper triangle of column-major storage.

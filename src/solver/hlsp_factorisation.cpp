@@ -5,8 +5,6 @@
 #include "hlsp_workspace.hpp"
 #include "householder_qr.hpp"
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
 
@@ -524,9 +522,7 @@ bool HlspWorkspace::fixed_rows_span_all(int count) {
   gram_.triangularView<Eigen::Lower>().setZero();
   gram_.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
   gram_.diagonal().array() -= kSpanEigenvalue;
-  Eigen::Ref<Eigen::MatrixXd> gram(gram_);
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> cholesky(gram);
-  return cholesky.info() == Eigen::Success;
+  return detail::cholesky_lower(gram_.data(), gram_.outerStride(), n);
 }
 
 // ---------------------------------------------------------------------------------------------
