@@ -192,6 +192,36 @@ inline bool cholesky_lower(double* G, long ld, int n) {
   return true;
 }
 
+/// cholesky_lower by panels of 16 columns (left-looking): each panel first takes the columns
+/// before it in one matrix product (Eigen's blocked kernel), then is factorised by the plain loops.
+/// From n = 48 on; the plain loops below that.
+inline bool cholesky_lower_blocked(double* G, long ld, int n) {
+  constexpr int kPanel = 16;
+  if (n < 3 * kPanel) return cholesky_lower(G, ld, n);
+  Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> A(G, n, n, Eigen::OuterStride<>(ld));
+  for (int j = 0; j < n; j += kPanel) {
+    const int b = std::min(kPanel, n - j);
+    const int m = n - j;
+    if (j > 0) {
+      A.block(j, j, m, b).noalias() -= A.block(j, 0, m, j) * A.block(j, 0, b, j).transpose();
+    }
+    double* panel = G + j + j * ld;
+    if (!cholesky_lower(panel, ld, b)) return false;  // the diagonal block
+    // The rows below it: L21 = A21 L11⁻ᵀ, column by column.
+    for (int c = 0; c < b; ++c) {
+      double* pc = panel + c * ld;
+      for (int k = 0; k < c; ++k) {
+        const double* pk = panel + k * ld;
+        const double l = pk[c];
+        for (int i = b; i < m; ++i) pc[i] -= l * pk[i];
+      }
+      const double inverse = 1.0 / pc[c];
+      for (int i = b; i < m; ++i) pc[i] *= inverse;
+    }
+  }
+  return true;
+}
+
 /// Solves U u = rhs in place, U the leading r × r upper triangle of column-major storage.
 inline void solve_upper(const double* U, long ldu, int r, double* u) {
   for (int j = r - 1; j >= 0; --j) {

@@ -498,16 +498,19 @@ bool HlspWorkspace::fixed_rows_span_all(int count) {
   if (!(smallest > 100.0 * settings_->rank_tolerance)) return false;
   const auto A = problem_->level(level_).A();
   auto rows = gram_rows_.topRows(count);
-  // The equality rows come first in fixed_ids_, in their order: scaled columns of A.
+  // The equality rows come first in fixed_ids_, all of them and in their order (row c is
+  // equality c): scaled columns of A, one multiplication an entry.
   int ne = 0;
   while (ne < count && fixed_ids_[ne] < 0) ++ne;
+  double* weight = work_.data();
+  for (int c = 0; c < ne; ++c) {
+    const double norm = eq_norm_(c);
+    weight[c] = norm > 0.0 ? 1.0 / norm : 0.0;
+  }
   for (int l = 0; l < n; ++l) {
     const double* a = A.data() + l * A.outerStride();
     double* out = rows.data() + l * rows.outerStride();
-    for (int c = 0; c < ne; ++c) {
-      const double norm = eq_norm_(-1 - fixed_ids_[c]);
-      out[c] = norm > 0.0 ? a[-1 - fixed_ids_[c]] / norm : 0.0;
-    }
+    for (int c = 0; c < ne; ++c) out[c] = a[c] * weight[c];
   }
   for (int c = ne; c < count; ++c) {
     const int id = fixed_ids_[c];
@@ -522,7 +525,7 @@ bool HlspWorkspace::fixed_rows_span_all(int count) {
   gram_.triangularView<Eigen::Lower>().setZero();
   gram_.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
   gram_.diagonal().array() -= kSpanEigenvalue;
-  return detail::cholesky_lower(gram_.data(), gram_.outerStride(), n);
+  return detail::cholesky_lower_blocked(gram_.data(), gram_.outerStride(), n);
 }
 
 // ---------------------------------------------------------------------------------------------
