@@ -2,6 +2,10 @@
 
 #include "dense_kernels.hpp"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -88,9 +92,89 @@ void apply_qt(const Eigen::MatrixXd& storage, int m, int rank, const double* tau
     reflect(storage.data() + i * ld + i + 1, tau[i], v.data() + i, m - i);
 }
 
+#if defined(__AVX512F__)
+namespace {
+// reflect_right with w = Z v held in NV registers of 8 doubles (rows ≤ 8·NV, the last register
+// masked): one load per entry of Z in the first pass and one load and store in the second,
+// instead of also loading and storing w at every column. The same fused multiply-adds in the
+// same order as the loops below, so bit for bit the same result.
+template <int NV>
+void reflect_right_registers(double* z, long ldz, int rows, int cols, const double* essential,
+                             double tau) {
+  const int tail = rows - 8 * (NV - 1);
+  const auto mask = static_cast<__mmask8>(tail >= 8 ? 0xFFu : (1u << tail) - 1u);
+  __m512d w[NV];
+#pragma GCC unroll 16
+  for (int v = 0; v < NV - 1; ++v) w[v] = _mm512_loadu_pd(z + 8 * v);
+  w[NV - 1] = _mm512_maskz_loadu_pd(mask, z + 8 * (NV - 1));
+  for (int l = 0; l + 1 < cols; ++l) {
+    const double s = essential[l];
+    if (s == 0.0) continue;
+    const __m512d sv = _mm512_set1_pd(s);
+    const double* col = z + (l + 1) * ldz;
+#pragma GCC unroll 16
+    for (int v = 0; v < NV - 1; ++v) w[v] = _mm512_fmadd_pd(sv, _mm512_loadu_pd(col + 8 * v), w[v]);
+    w[NV - 1] = _mm512_fmadd_pd(sv, _mm512_maskz_loadu_pd(mask, col + 8 * (NV - 1)), w[NV - 1]);
+  }
+  // col ← col − a·w.
+  auto subtract = [&](double* col, __m512d a) {
+#pragma GCC unroll 16
+    for (int v = 0; v < NV - 1; ++v) {
+      _mm512_storeu_pd(col + 8 * v, _mm512_fnmadd_pd(a, w[v], _mm512_loadu_pd(col + 8 * v)));
+    }
+    _mm512_mask_storeu_pd(
+        col + 8 * (NV - 1), mask,
+        _mm512_fnmadd_pd(a, w[NV - 1], _mm512_maskz_loadu_pd(mask, col + 8 * (NV - 1))));
+  };
+  subtract(z, _mm512_set1_pd(tau));
+  for (int l = 0; l + 1 < cols; ++l) {
+    if (essential[l] != 0.0) subtract(z + (l + 1) * ldz, _mm512_set1_pd(tau * essential[l]));
+  }
+}
+}  // namespace
+#endif
+
 void reflect_right(double* z, long ldz, int rows, int cols, const double* essential, double tau,
                    double* work) {
   if (tau == 0.0) return;
+#if defined(__AVX512F__)
+  switch ((rows + 7) / 8) {
+    case 1:
+      return reflect_right_registers<1>(z, ldz, rows, cols, essential, tau);
+    case 2:
+      return reflect_right_registers<2>(z, ldz, rows, cols, essential, tau);
+    case 3:
+      return reflect_right_registers<3>(z, ldz, rows, cols, essential, tau);
+    case 4:
+      return reflect_right_registers<4>(z, ldz, rows, cols, essential, tau);
+    case 5:
+      return reflect_right_registers<5>(z, ldz, rows, cols, essential, tau);
+    case 6:
+      return reflect_right_registers<6>(z, ldz, rows, cols, essential, tau);
+    case 7:
+      return reflect_right_registers<7>(z, ldz, rows, cols, essential, tau);
+    case 8:
+      return reflect_right_registers<8>(z, ldz, rows, cols, essential, tau);
+    case 9:
+      return reflect_right_registers<9>(z, ldz, rows, cols, essential, tau);
+    case 10:
+      return reflect_right_registers<10>(z, ldz, rows, cols, essential, tau);
+    case 11:
+      return reflect_right_registers<11>(z, ldz, rows, cols, essential, tau);
+    case 12:
+      return reflect_right_registers<12>(z, ldz, rows, cols, essential, tau);
+    case 13:
+      return reflect_right_registers<13>(z, ldz, rows, cols, essential, tau);
+    case 14:
+      return reflect_right_registers<14>(z, ldz, rows, cols, essential, tau);
+    case 15:
+      return reflect_right_registers<15>(z, ldz, rows, cols, essential, tau);
+    case 16:
+      return reflect_right_registers<16>(z, ldz, rows, cols, essential, tau);
+    default:
+      break;  // more rows (or none): the loops below
+  }
+#endif
   // w = Z v, then Z -= τ w vᵀ. Columns whose entry of v is exactly zero are skipped: a bound row
   // projected on a basis that is still a signed permutation (the first levels) gives a reflector
   // with one non-zero, which then swaps two columns in O(rows) instead of O(rows·cols).
