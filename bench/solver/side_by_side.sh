@@ -14,6 +14,8 @@
 #                 for none. LexLS is not part of this repository.
 #
 # One line per run: UTC time, 1-minute load average, program, sequence, and its JSON.
+# For tails that are the solvers' and not the other jobs' time slices, run it (as root) under
+# `chrt -f 50 taskset -c 1` (docs/benchmarks.md, "Run of 2026-12-22, third round").
 set -euo pipefail
 ahqp=$1
 rounds=$2
