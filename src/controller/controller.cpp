@@ -155,6 +155,8 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   data_.context = tasks::TickContext(layout);
   data_.context.dt = settings_.dt;
   data_.context.limits = &model.limits();
+  data_.context.K_qp = &settings_.K_qp;  // for the joint limits' lag-aware speed piece
+  data_.context.K_qd = &settings_.K_qd;
   data_.context.model = &model_;
   data_.context.data = &robot_data_;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);

@@ -118,6 +118,10 @@ DefaultStackOptions drive_options() {
   options.target.max_linear_speed = 3.0;
   options.target.smoothing_time = 0.0;
   options.target.K_t = 50.0;
+  // The pieces that keep the reference below what the impedance would drive the measured arm
+  // past (0.98 q̇_max, 0.95 τ_max) are off: the drive is about the robot's limits themselves.
+  options.joint_limits.lag_speed_fraction = 0.0;
+  options.joint_limits.impedance_torque_fraction = 0.0;
   return options;
 }
 

@@ -133,6 +133,30 @@ TEST(SoakRunner, LargePushesAreBrakedBeforeTheSpringClosesTheirGap) {
   expect_recovered(report);
 }
 
+TEST(SoakRunner, AnArmClosingItsLagStaysWithinItsSpeedLimits) {
+  // 40 episodes of contradictory constraints (the arm cannot follow its reference and lags it by
+  // up to 60 mrad). The law (5) has no feed-forward: catching up, the spring drove the arm past
+  // the reference's 0.95 q̇_max, and the Coriolis torque of the other joints on top of it; 2 of
+  // these episodes reached 1.02 and 1.04 q̇_max. The joint limits' lag-aware piece bounds what
+  // the impedance will drive the arm to (JointLimitsSettings::lag_speed_fraction).
+  const SoakReport report = soak_of(EpisodeFault::kContradictoryConstraints, 80000, 2);
+  EXPECT_EQ(report.faults_injected, 40);
+  expect_recovered(report);
+}
+
+TEST(SoakRunner, WithTheFullJointLimitsTheMeasuredSpeedsStayWithinThem) {
+  // The reference at 1.0 (not the soak's 0.95) of the joint limits, link masses off by up to
+  // ±50 % (the controller's model is not told): catching up with a reference at q̇_max the arm
+  // went past it by up to 4 %; with the lag-aware piece the measured speeds stay within q̇_max.
+  SoakSettings settings = small_soak(40000, 5);
+  settings.kinds = {EpisodeFault::kMassMismatch};
+  settings.fault_probability = 1.0;
+  settings.stack.joint_limits.scale = 1.0;
+  const SoakReport report = run_soak(settings);
+  EXPECT_EQ(report.faults_injected, 20);
+  expect_recovered(report);
+}
+
 // One fault kind per test, on the nominal plant (episode 0) and on the perturbed one (±20 %
 // masses, friction, noise; episode 1), twice each.
 class EachFault : public ::testing::TestWithParam<EpisodeFault> {};

@@ -66,7 +66,14 @@ WallRun run_against_wall(double stiffness) {
   robot::RobotData data(model);
   robot::update(model, data, q0, zero);
   const Eigen::Isometry3d X_W0 = robot::frame_pose(model, data, model.tool_frame());
-  controller::Controller controller(model, make_soak_stack(model, q0, X_W0));
+  // The plant is the nominal one: the model's gravity is right and the gravity-error estimate has
+  // nothing to learn. Learning in motion on (the default), it learns part of the wall's force in
+  // the contact transient as gravity (0.2-0.7 N·m on joints 2, 4, 6) and the free behaviour then
+  // creeps at that residual: 0.5-2 mm/s over its last 0.5 s at 10^5 N/m, depending on the
+  // transient (docs/reliability.md, section 5). This test judges the contact itself.
+  controller::ControllerSettings settings;
+  settings.gravity_estimate.learn_in_motion = false;
+  controller::Controller controller(model, make_soak_stack(model, q0, X_W0), settings);
   robot::RobotState state;
   state.resize(model.num_joints());
   plant.read_state(state);

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace ahqp::tasks {
 namespace {
@@ -230,6 +231,64 @@ TEST(JointLimitsConstraint, ReferenceStaysWithinTheTrackingWindowOfABlockedArm) 
   }
   EXPECT_GT(widest, 0.199);  // the window is reached
   EXPECT_LT(widest, 0.2 + 2 * 2.61e-3);
+}
+
+// A 1-DoF arm per joint (inertia I_i, no gravity, no friction) under the joint impedance law (5)
+// without feed-forward, τ = K_qp (q_d − q) + K_qd (q̇_d − q̇), clamped at ±τ_max; the reference is
+// driven at ±50 rad/s demands through the bound rows alone. Returns the largest measured
+// |q̇_i| / q̇_max,i and the largest unclamped |τ_i| / τ_max,i.
+std::pair<double, double> drive_impedance_arm(const JointLimitsSettings& settings) {
+  const robot::JointLimits limits = testing::panda_limits();
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context(layout);
+  context.limits = &limits;
+  Eigen::VectorXd K_qp(7), K_qd(7), inertia(7);
+  K_qp << 600, 600, 600, 600, 250, 150, 50;
+  K_qd << 50, 50, 50, 50, 30, 25, 15;
+  inertia << 1.0, 2.0, 1.0, 0.5, 1.0, 0.3, 0.1;  // joint 5: 15 rad/s² needs 15 > 12 N·m
+  context.K_qp = &K_qp;
+  context.K_qd = &K_qd;
+  context.q = 0.5 * (limits.q_min + limits.q_max);
+  context.q_d_prev = context.q;
+  const JointLimitsConstraint constraint(settings);
+  RowBuffers rows(constraint, layout);
+  double speed = 0.0, torque = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    rows.write(constraint, context);
+    const double desired = (k / 1000) % 2 == 0 ? 50.0 : -50.0;
+    for (int i = 0; i < 7; ++i) {
+      const double dq_d = std::clamp(desired, rows.bound_lower(i), rows.bound_upper(i));
+      const double ddq_d = (dq_d - context.dq_d_prev(i)) / context.dt;
+      EXPECT_LE(std::abs(ddq_d), limits.ddq_max(i));
+      context.ddq_d_prev(i) = ddq_d;
+      context.dq_d_prev(i) = dq_d;
+      context.q_d_prev(i) += dq_d * context.dt;
+      const double tau =
+          K_qp(i) * (context.q_d_prev(i) - context.q(i)) + K_qd(i) * (dq_d - context.dq(i));
+      torque = std::max(torque, std::abs(tau) / limits.tau_max(i));
+      const double applied = std::clamp(tau, -limits.tau_max(i), limits.tau_max(i));
+      context.dq(i) += applied / inertia(i) * context.dt;  // semi-implicit Euler
+      context.q(i) += context.dq(i) * context.dt;
+      speed = std::max(speed, std::abs(context.dq(i)) / limits.dq_max(i));
+    }
+  }
+  return {speed, torque};
+}
+
+TEST(JointLimitsConstraint, WithTheGainsAnImpedanceDrivenArmKeepsItsSpeedAndTorqueLimits) {
+  // Without the lag-aware pieces the arm, lagging a reference that accelerates at q̈_max, closes
+  // the lag past q̇_max once the reference cruises there, and joint 5 needs more than its τ_max.
+  JointLimitsSettings off;
+  off.lag_speed_fraction = 0.0;
+  off.impedance_torque_fraction = 0.0;
+  const auto [speed_off, torque_off] = drive_impedance_arm(off);
+  EXPECT_GT(speed_off, 1.02);
+  EXPECT_GT(torque_off, 1.0);
+  // With them (the defaults): the measured speeds within 0.98 q̇_max, the impedance torques
+  // within 0.95 τ_max (to the one-tick lag of the semi-implicit step).
+  const auto [speed, torque] = drive_impedance_arm(JointLimitsSettings{});
+  EXPECT_LE(speed, 0.98 * 1.001);
+  EXPECT_LE(torque, 0.95 * 1.001);
 }
 
 TEST(CartesianLimitsConstraint, BoundsAreFifteenAndSixteenOnTheReference) {

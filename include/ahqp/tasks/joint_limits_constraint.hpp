@@ -33,6 +33,19 @@ struct JointLimitsSettings {
   /// torque K_qp (q_d − q) stays bounded). 0 turns it off. It reads the measured q and q̇, unlike
   /// the other pieces.
   double tracking_error_max = 0.2;
+  /// Lowest-priority piece, with the impedance gains known (TickContext::K_qp, K_qd): the
+  /// *measured* speed is kept within this fraction of q̇_max. The law (5) has no inertial
+  /// feed-forward, so an arm lagging its reference by e closes that gap faster than q̇_d; the
+  /// piece bounds K_qp (q_d − q) + K_qd q̇_d ≤ K_qd · fraction · q̇_max (and mirrored), i.e.
+  /// q̇_d ≤ (K_qd V − K_qp (q_d(t−Δt) − q)) / (K_qd + K_qp Δt), approached jerk-aware. On that
+  /// bound the spring's pull is replaced by damping towards V: the arm's speed approaches V from
+  /// below instead of overshooting it (docs/notation.md, "The limits rows"). 0 turns it off;
+  /// it is off (with the torque piece below) when `acceleration` is.
+  double lag_speed_fraction = 0.98;
+  /// With the gains known, after the lag piece: the torque (5) will command from this reference,
+  /// K_qp (q_d − q) + K_qd (q̇_d − q̇) + g(q), within this fraction of ±τ_max (the reference
+  /// does not ask for a torque the output stage would saturate). 0 turns it off.
+  double impedance_torque_fraction = 0.95;
 };
 
 /// n bound rows lower_i ≤ q̇_i ≤ upper_i. Per joint, the interval is built in priority order

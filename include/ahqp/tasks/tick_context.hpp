@@ -48,6 +48,10 @@ struct TickContext {
   Eigen::VectorXd chi_prev;                  ///< χ(t−Δt) (num_variables)
 
   const robot::JointLimits* limits = nullptr;  ///< the robot's limits (never null in a tick)
+  /// The joint impedance gains K_qp, K_qd of (5) (n each), for rows that bound what the
+  /// impedance will make the arm do; null when unknown (tests of single tasks).
+  const Eigen::VectorXd* K_qp = nullptr;
+  const Eigen::VectorXd* K_qd = nullptr;
   /// For tasks that need other frames (kinematic loop, points along the chain); may be null in
   /// tests of tasks that do not.
   const robot::RobotModel* model = nullptr;
