@@ -74,11 +74,13 @@ inline int run_on_robot_command(const std::string& command, const std::filesyste
       }
       options.cutoff_frequency = *cutoff;
     }
-    const scenario::RunResult run = franka::run_scenario_on_franka(s, options);
+    scenario::RunResult run = franka::run_scenario_on_franka(s, options);
     scenario::OutputSettings settings;
     settings.snapshots = false;  // no plant state over libfranka
+    // As `ahqp run` in process: the kept rows are freed once metrics.json and the plots are
+    // written (a long run's peak memory is the run's or the writer's, not their sum).
     const scenario::WrittenOutputs out =
-        scenario::write_outputs(s, run, nullptr, out_dir, settings);
+        scenario::write_outputs_releasing_rows(s, run, nullptr, out_dir, settings);
     for (const std::string& warning : out.warnings) {
       std::fprintf(stderr, "%s: warning: %s\n", command.c_str(), warning.c_str());
     }
