@@ -191,7 +191,15 @@ RunLog read_run_log(const std::filesystem::path& file) {
     throw RunLogError(file.string() + ": line 1: empty file, expected a header");
   const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, int> index;
-  for (std::size_t i = 0; i < header.size(); ++i) index[header[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    // A second column of one name would silently replace the first (a log could carry its own
+    // zeros beside the torques the run commanded): refused.
+    const auto [it, added] = index.emplace(header[i], static_cast<int>(i));
+    if (!added) {
+      throw RunLogError(file.string() + ": line 1: column '" + header[i] + "' appears twice (" +
+                        std::to_string(it->second + 1) + " and " + std::to_string(i + 1) + ")");
+    }
+  }
 
   RunLog log;
   while (index.count("q_" + std::to_string(log.num_joints + 1))) ++log.num_joints;

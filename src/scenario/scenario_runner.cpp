@@ -170,6 +170,25 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
                                std::to_string(n) + " joints");
     }
     q0 = *scenario.initial_q;
+    // A start just outside a range is brought inside (the references start in the range, the
+    // impedance pulls the arm in within the limits); further out than the controller's
+    // plausibility margin it is no state a robot can be in (its joint stop): the plant's stop
+    // threw the arm back at up to 5 q̇_max (0.57 rad beyond joint 4's range). Refused.
+    const double margin = controller::ControllerSettings{}.position_margin;
+    const robot::JointLimits& limits = model.limits();
+    for (int i = 0; i < n; ++i) {
+      const double below = limits.q_min(i) - q0(i), above = q0(i) - limits.q_max(i);
+      if (below > margin || above > margin) {
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      ": robot.initial_q[%d]: %g rad is %.3g rad %s %s's range [%g, %g] rad; a "
+                      "start may lie at most %g rad outside it (the controller's position margin)",
+                      i, q0(i), std::max(below, above), below > margin ? "below" : "above",
+                      model.joint_names()[static_cast<std::size_t>(i)].c_str(), limits.q_min(i),
+                      limits.q_max(i), margin);
+        throw std::runtime_error(scenario.file.string() + text);
+      }
+    }
   }
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   plant.reset(q0, zero);

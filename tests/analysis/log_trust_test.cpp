@@ -67,6 +67,32 @@ TEST(LogTrust, AHeaderOnlyLogIsRefused) {
   EXPECT_NE(time_error(read).find("no data rows"), std::string::npos);
 }
 
+TEST(LogTrust, ADuplicatedColumnIsRefused) {
+  // A second tau_1 column of zeros after the real one: read by name, it replaced the commanded
+  // torques, and a torque beyond its limit went unreported.
+  const fs::path good = fs::temp_directory_path() / "ahqp_log_trust_dup_good.csv";
+  RunLog log = testing::cosine_run(0.1, 2.0, 20);
+  log.samples[5].tau[0] = 500.0;  // beyond τ_max
+  write_run_log(log, good);
+  std::ifstream in(good);
+  const fs::path bad = fs::temp_directory_path() / "ahqp_log_trust_dup.csv";
+  std::ofstream out(bad);
+  std::string line;
+  for (bool first = true; std::getline(in, line); first = false)
+    out << line << (first ? ",tau_1" : ",0") << "\n";
+  out.close();
+  EXPECT_GT(check_limits(read_run_log(good), testing::panda_like_limits()).violation_count, 0);
+  try {
+    read_run_log(bad);
+    ADD_FAILURE() << "a log with two tau_1 columns was read";
+  } catch (const RunLogError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("ahqp_log_trust_dup.csv: line 1: column 'tau_1' appears twice"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(LogTrust, MeasuredPositionsBeyondTheirRangeAreReported) {
   const robot::JointLimits limits = testing::panda_like_limits();
   RunLog log = testing::cosine_run(0.05, 2.0, 400);

@@ -153,6 +153,34 @@ TEST(ScenarioSafety, StartOutsideTheJointRangeIsBroughtInside) {
   EXPECT_GE(last.q(6), -2.8973 - 2e-3);
 }
 
+TEST(ScenarioSafety, StartFarOutsideTheJointRangeIsRefused) {
+  // Joint 4 0.57 rad above its upper limit (−0.0698): run, the plant's joint stop threw it back
+  // at 4.8 q̇_max. Beyond the controller's position margin (0.1 rad) the start is refused, naming
+  // the entry; at 0.1 rad it still runs (the test above covers 0.05 rad).
+  for (const std::string q4 : {"0.5", "-3.2"}) {
+    Edited e("disturbance.yaml", "far_outside_range");
+    replace(e.text, "  model: ../models/panda/panda.xml",
+            "  model: ../models/panda/panda.xml\n  initial_q: [0.0, -0.785, 0.0, " + q4 +
+                ", 0.0, 1.571, 0.785]");
+    try {
+      e.run();
+      ADD_FAILURE() << "initial_q[3] = " << q4 << " was run";
+    } catch (const std::runtime_error& error) {
+      const std::string what = error.what();
+      EXPECT_NE(what.find("far_outside_range.yaml: robot.initial_q[3]: " + q4 + " rad is"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("joint4's range"), std::string::npos) << what;
+    }
+  }
+  Edited inside("disturbance.yaml", "at_the_margin");
+  replace(inside.text, "  model: ../models/panda/panda.xml",
+          "  model: ../models/panda/panda.xml\n  initial_q: [0.0, -0.785, 0.0, 0.03, 0.0, 1.571, "
+          "0.785]");
+  replace(inside.text, "duration: 10.5", "duration: 0.5");
+  EXPECT_NO_THROW(inside.run());
+}
+
 TEST(ScenarioSafety, StartOutsideTheBoxIsBroughtInsideWithoutAJump) {
   Edited e("disturbance.yaml", "outside_box");
   // The ready tool is at x ≈ 0.31 m: a box from x = 0.45 m excludes it by 0.14 m.
