@@ -106,9 +106,18 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
   auto options = std::make_shared<SoakOptions>();
   CLI::App* soak = root.add_subcommand(
       "soak", "Randomised episodes with injected faults against the simulated Panda");
+  // Readable ranges (CLI::PositiveNumber printed its upper end as a 309-digit number).
   soak->add_option("--ticks", options->ticks, "Control ticks to run (1 kHz)")
-      ->check(CLI::PositiveNumber);
-  soak->add_option("--seed", options->seed, "Seed of every random draw");
+      ->check(CLI::Range(1L, 2000000000L));
+  soak->add_option("--seed", options->seed, "Seed of every random draw (a whole number >= 0)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // An unsigned option reads "-1" as 2^64 - 1; a negative seed is a mistake.
+            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
+                       ? std::string()
+                       : "expected a whole number >= 0, got '" + text + "'";
+          },
+          "SEED"));
   soak->add_option("--episode-ticks", options->episode_ticks, "Ticks per episode (>= 1500)")
       ->check(CLI::Range(1500, 100000000));
   soak->add_option("--model", options->model, "Robot folder or model file (default: models/panda)");
@@ -144,6 +153,17 @@ const ahqp::cli::CommandRegistrar kRegistrar([](CLI::App& root, int& exit_code) 
         if (!found) throw std::invalid_argument("--kinds: unknown fault kind '" + name + "'");
       }
       settings.log_file = options->log_file;
+      if ((options->log_episode >= 0) != !options->log_file.empty()) {
+        throw std::invalid_argument("--log-episode and --log-file go together");
+      }
+      const long episodes =
+          (options->ticks + options->episode_ticks - 1) / static_cast<long>(options->episode_ticks);
+      if (options->log_episode >= episodes) {
+        throw std::invalid_argument("--log-episode " + std::to_string(options->log_episode) +
+                                    ": the soak runs " + std::to_string(episodes) +
+                                    " episode(s), 0 to " + std::to_string(episodes - 1) +
+                                    " (run it with --ticks (N+1) x --episode-ticks)");
+      }
       settings.model_file =
           options->model.empty() ? ahqp::cli::default_robot_dir() : options->model;
       settings.scene_file =

@@ -41,3 +41,21 @@ target_link_libraries(test_faults_push PRIVATE ahqp::faults ahqp::sim ahqp::anal
                       GTest::gtest_main)
 target_compile_definitions(test_faults_push PRIVATE AHQP_SOURCE_DIR="${AHQP_SOURCE_DIR}")
 gtest_discover_tests(test_faults_push TEST_PREFIX faults. PROPERTIES TIMEOUT 600)
+
+# `ahqp soak` refuses bad options with a clear message (no 309-digit range, no wrapped negative
+# seed, no silently unwritten episode log).
+if(TARGET ahqp_cli)
+  function(ahqp_soak_refusal name rc pattern)
+    add_test(NAME faults.soak_cli_refuses_${name}
+      COMMAND /usr/bin/python3 ${AHQP_SOURCE_DIR}/tests/franka/expect_failure.py --rc ${rc}
+              "--expect=${pattern}" -- $<TARGET_FILE:ahqp_cli> soak ${ARGN})
+    set_tests_properties(faults.soak_cli_refuses_${name} PROPERTIES TIMEOUT 60)
+  endfunction()
+  ahqp_soak_refusal(ticks_zero 105 "--ticks: Value 0 not in range 1 to 2000000000" --ticks 0)
+  ahqp_soak_refusal(seed_negative 105 "--seed: expected a whole number >= 0, got '-1'"
+                    --seed -1 --ticks 100)
+  ahqp_soak_refusal(log_episode_beyond 1 "--log-episode 5: the soak runs 2 episode.s., 0 to 1"
+                    --ticks 2600 --log-episode 5 --log-file ${CMAKE_CURRENT_BINARY_DIR}/refused.csv)
+  ahqp_soak_refusal(log_episode_alone 1 "--log-episode and --log-file go together"
+                    --ticks 100 --log-episode 0)
+endif()
