@@ -18,11 +18,11 @@ bool GravityEstimatorSettings::valid() const {
   return finite_non_negative(observer_gain) && finite_non_negative(identify_time) &&
          finite_non_negative(identify_forget) && std::isfinite(learn_distance) &&
          learn_distance > 0.0 && std::isfinite(learn_acceleration) && learn_acceleration > 0.0 &&
-         std::isfinite(noise) && noise > 0.0 && finite_non_negative(mass_fraction) &&
-         finite_non_negative(payload_mass) && finite_non_negative(payload_reach) &&
-         finite_non_negative(payload_offset) && finite_non_negative(friction_torque) &&
-         finite_non_negative(limit_fraction) && finite_non_negative(freeze_level) &&
-         finite_non_negative(freeze_time);
+         finite_non_negative(learn_speed) && std::isfinite(noise) && noise > 0.0 &&
+         finite_non_negative(mass_fraction) && finite_non_negative(payload_mass) &&
+         finite_non_negative(payload_reach) && finite_non_negative(payload_offset) &&
+         finite_non_negative(friction_torque) && finite_non_negative(limit_fraction) &&
+         finite_non_negative(freeze_level) && finite_non_negative(freeze_time);
 }
 
 GravityEstimator::GravityEstimator(const robot::RobotModel& model,
@@ -97,7 +97,9 @@ void GravityEstimator::identify(double duration) {
 double GravityEstimator::motion_weight(const Eigen::Ref<const Eigen::VectorXd>& dq_d,
                                        const Eigen::Ref<const Eigen::VectorXd>& ddq_d,
                                        double dt) const {
-  const double travel = dq_d.cwiseAbs().maxCoeff() * dt / settings_.learn_distance;
+  const double speed = dq_d.cwiseAbs().maxCoeff();
+  if (!(speed >= settings_.learn_speed)) return 0.0;
+  const double travel = speed * dt / settings_.learn_distance;
   return travel / (1.0 + ddq_d.cwiseAbs().maxCoeff() / settings_.learn_acceleration);
 }
 

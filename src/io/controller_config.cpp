@@ -643,9 +643,9 @@ void detail::read_gravity_estimate(const Reader& r, const YAML::Node& node,
                                    controller::GravityEstimatorSettings& v) {
   r.check_keys(node, field,
                {"enabled", "observer_gain", "identify_time", "identify_forget", "identify_at_grasp",
-                "learn_in_motion", "learn_distance", "learn_acceleration", "noise", "mass_fraction",
-                "payload_mass", "payload_reach", "payload_offset", "friction_torque",
-                "limit_fraction", "freeze_level", "freeze_time"});
+                "learn_in_motion", "learn_distance", "learn_acceleration", "learn_speed", "noise",
+                "mass_fraction", "payload_mass", "payload_reach", "payload_offset",
+                "friction_torque", "limit_fraction", "freeze_level", "freeze_time"});
   const auto at = [&](const char* key) { return field + "." + key; };
   if (node["enabled"]) v.enabled = r.boolean(node["enabled"], at("enabled"));
   if (node["learn_in_motion"])
@@ -663,7 +663,8 @@ void detail::read_gravity_estimate(const Reader& r, const YAML::Node& node,
         {"friction_torque", &v.friction_torque},
         {"limit_fraction", &v.limit_fraction},
         {"freeze_level", &v.freeze_level},
-        {"freeze_time", &v.freeze_time}}) {
+        {"freeze_time", &v.freeze_time},
+        {"learn_speed", &v.learn_speed}}) {
     if (node[key]) *value = r.number(node[key], at(key), 0.0);
   }
   for (const auto& [key, value] :

@@ -148,6 +148,38 @@ TEST(GravityEstimator, AForceBuildingUpAtRestIsNotLearned) {
   EXPECT_GT(estimator.residual().cwiseAbs().maxCoeff(), 5.0);
 }
 
+// learn_speed: a reference that barely moves (a reach settling, when a person grasps the tool at
+// its end) gives no observation; the same pull is learned without it.
+TEST(GravityEstimator, ASlowReferenceGivesNoObservationWithALearnSpeed) {
+  const Eigen::VectorXd slow = Eigen::VectorXd::Constant(7, 0.05);  // rad/s, below 0.1
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  for (const double learn_speed : {0.1, 0.0}) {
+    GravityEstimatorSettings settings;
+    settings.learn_speed = learn_speed;
+    GravityEstimator estimator(panda(), settings);
+    EXPECT_GT(estimator.motion_weight(Eigen::VectorXd::Constant(7, 0.2), zero, kDt), 0.0);
+    const double weight = estimator.motion_weight(slow, zero, kDt);
+    RestingArm arm(estimator);
+    arm.place(panda().home(), robot::Payload{});
+    estimator.reset(arm.data, zero);
+    arm.ticks(300, 0.0);
+    const Eigen::VectorXd before = estimator.torque();
+    // A person pulls up at the tool with 20 N (beyond the friction dead zone on joints 2 and 4).
+    Eigen::MatrixXd J(6, 7);
+    robot::frame_jacobian(panda(), arm.data, panda().tool_frame(), J);
+    arm.tau -= J.topRows<3>().transpose() * Eigen::Vector3d(0.0, 0.0, 20.0);
+    arm.ticks(2000, weight);
+    const double change = (estimator.torque() - before).cwiseAbs().maxCoeff();
+    if (learn_speed > 0.0) {
+      EXPECT_EQ(weight, 0.0);
+      EXPECT_LT(change, 1e-12);
+    } else {
+      EXPECT_GT(weight, 0.0);
+      EXPECT_GT(change, 0.5);  // N·m: learned as gravity
+    }
+  }
+}
+
 TEST(GravityEstimator, TheCompensationIsBounded) {
   GravityEstimatorSettings settings;
   GravityEstimator estimator(panda(), settings);
@@ -169,6 +201,9 @@ TEST(GravityEstimator, BadSettingsAreRefused) {
   EXPECT_FALSE(settings.valid());
   settings = {};
   settings.observer_gain = std::nan("");
+  EXPECT_FALSE(settings.valid());
+  settings = {};
+  settings.learn_speed = -0.1;
   EXPECT_FALSE(settings.valid());
   ControllerSettings controller;
   controller.gravity_estimate.noise = -1.0;

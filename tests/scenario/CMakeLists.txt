@@ -165,10 +165,26 @@ if(TARGET ahqp_cli)
   ahqp_scenario_script_test(scenario_model_error_lift_mass05 check_thresholds.cmake
                             ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass05 -DNAME=model-error
                             "-DMASS_SCALE=${_mass_half}" -DMODEL_ERROR=ON -DALLOW_RATE_LIMITED=ON)
+  # Masses x1.5 and x0.7, and the identified (Gaz) friction: the lift envelope as well (70-90 mm,
+  # tau reduction, drift, force ratio) and <= 5 N held at the end.
   ahqp_scenario_script_test(scenario_model_error_lift_mass15 check_thresholds.cmake
-                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass15 -DNAME=model-error
-                            "-DMASS_SCALE=${_mass_and_half}" -DMODEL_ERROR=ON
-                            -DALLOW_RATE_LIMITED=ON)
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass15 -DNAME=lift
+                            "-DMASS_SCALE=${_mass_and_half}" -DMODEL_ERROR=ON -DCHECK_HELD=ON)
+  ahqp_scenario_script_test(scenario_model_error_lift_mass07 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_mass07 -DNAME=lift
+                            "-DMASS_SCALE=0.7, 0.7, 0.7, 0.7, 0.7, 0.7, 0.7" -DMODEL_ERROR=ON
+                            -DCHECK_HELD=ON)
+  ahqp_scenario_script_test(scenario_model_error_lift_gaz check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_gaz -DNAME=lift
+                            -DFRICTION=ON -DMODEL_ERROR=ON -DCHECK_HELD=ON)
+  # Combinations: an unknown 2 kg payload with 0.5 N·m of dry friction on every joint.
+  ahqp_scenario_script_test(scenario_model_error_lift_payload2_friction05 check_thresholds.cmake
+                            ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_p2f05
+                            -DNAME=model-error -DPAYLOAD=2.0 -DFRICTIONLOSS=0.5 -DMODEL_ERROR=ON)
+  ahqp_scenario_script_test(scenario_model_error_disturbance_payload2_friction05
+                            check_thresholds.cmake ${AHQP_SOURCE_DIR}/scenarios/disturbance.yaml
+                            me_dist_p2f05 -DNAME=disturbance -DPAYLOAD=2.0 -DFRICTIONLOSS=0.5
+                            -DMODEL_ERROR=ON -DALLOW_RATE_LIMITED=ON)
   ahqp_scenario_script_test(scenario_model_error_lift_friction1 check_thresholds.cmake
                             ${AHQP_SOURCE_DIR}/scenarios/lift.yaml me_lift_friction1
                             -DNAME=model-error -DFRICTIONLOSS=1.0 -DMODEL_ERROR=ON
@@ -177,5 +193,8 @@ if(TARGET ahqp_cli)
                             ${AHQP_SOURCE_DIR}/scenarios/lift-slow.yaml slow_pull -DNAME=lift-slow)
   set_tests_properties(scenario_model_error_disturbance_payload3 scenario_model_error_lift_mass05
                        scenario_model_error_lift_mass15 scenario_model_error_lift_friction1
+                       scenario_model_error_lift_mass07 scenario_model_error_lift_gaz
+                       scenario_model_error_lift_payload2_friction05
+                       scenario_model_error_disturbance_payload2_friction05
                        scenario_slow_pull PROPERTIES LABELS scenario TIMEOUT 600)
 endif()

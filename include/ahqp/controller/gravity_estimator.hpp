@@ -39,6 +39,11 @@ struct GravityEstimatorSettings {
   /// rad/s²: observations during the reference's acceleration are weighed down by
   /// 1 / (1 + ‖q̈_d‖∞ / learn_acceleration) (the inertia errors show in the observer then).
   double learn_acceleration = 1.0;
+  /// rad/s: no observation while ‖q̇_d‖∞ is below this (the reference barely moves: a settling
+  /// reach's null-space creep, when a person grasps at the end of a reach). 0 (default): off; at
+  /// 0.1 the person is no longer learned, but the joint yield then holds more at the end of the
+  /// perturbed lifts (docs/controller.md, "Gravity-error estimate").
+  double learn_speed = 0.0;
   double noise = 0.5;  ///< N·m: standard deviation of one observation
   /// Prior (the bound of the errors absorbed): each body's mass may be off by mass_fraction of
   /// its own; the last body carries an unknown payload up to payload_mass (kg) with its centre
