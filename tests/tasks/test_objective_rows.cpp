@@ -254,6 +254,7 @@ TEST(YieldTask, TheAdmittanceVelocityStaysWithinItsAccelerationOfTheLastCommand)
   Eigen::VectorXd K_qp = Eigen::VectorXd::Constant(7, 400.0),
                   K_qd = Eigen::VectorXd::Constant(7, 20.0);
   YieldSettings settings;
+  settings.cartesian = true;  // opt-in
   settings.filter_time = 0.0;
   settings.pseudo_inverse_damping = 1e-6;
   int limited = 0;

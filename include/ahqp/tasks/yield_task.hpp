@@ -19,10 +19,12 @@ namespace ahqp::tasks {
 /// jump (nor the torque hit its rate limit), also when the stack's fade ends.
 struct YieldSettings {
   /// On: the admittance below drives the range of J, K_y the null space. Off: the joint yield
-  /// q̇_d = K_y (q − o − q_d) alone (the behaviour before issue 12.1). Off by default for now:
-  /// with it on, two soak runs of one seed in one process differ (an open bug, issue 12 note),
-  /// a stiff wall is left at 1.2 mm/s and the iiwa's disturbance is rate-limited on 4 ticks.
-  bool cartesian = true;
+  /// q̇_d = K_y (q − o − q_d) alone (the behaviour before issue 12.1). Off by default: with the
+  /// gravity-error estimate learning in motion, the admittance follows what the estimate learned
+  /// of a person's push (reach-interrupted: 61 mm of sink after the release; with the estimate's
+  /// freeze_level at 0.2 instead of 0.5 it holds, but the switch then rides the jerk limit), a
+  /// ×1.5 mass lift reaches 66 mm and the stiff wall creeps at 1.8 mm/s (docs/controller.md).
+  bool cartesian = false;
   double damping = 40.0;     ///< N·s/m above the knee (what a person guiding the tool feels)
   double knee_force = 5.0;   ///< N (about the supervisor's release level at the tool)
   double knee_speed = 0.02;  ///< m/s at the knee (below it the damping is knee_force/knee_speed)
