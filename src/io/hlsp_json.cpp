@@ -6,7 +6,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace ahqp::io {
 
@@ -298,8 +300,39 @@ HlspReference read_reference(const Context& ctx, const json& parent, int n, std:
 }
 
 json parse_text(const std::string& text, const Context& ctx) {
+  // Duplicate keys: nlohmann keeps the last value silently; every reader of the project refuses
+  // them (issue 11.4), so the parser's key events are checked against the keys of each open object.
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate, duplicate_parent;
+  std::vector<std::string> last_key;  // the key each open object is reading (its child's name)
+  const json::parser_callback_t check_keys = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        open_objects.emplace_back();
+        last_key.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        if (!open_objects.empty()) open_objects.pop_back();
+        if (!last_key.empty()) last_key.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!open_objects.empty() && parsed.is_string()) {
+          const std::string& key = parsed.get_ref<const std::string&>();
+          if (!open_objects.back().insert(key).second && duplicate.empty()) {
+            duplicate = key;
+            duplicate_parent = last_key.size() >= 2 ? last_key[last_key.size() - 2] : "";
+          }
+          last_key.back() = key;
+        }
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
+  json parsed;
   try {
-    return json::parse(text);
+    parsed = json::parse(text, check_keys);
   } catch (const json::parse_error& e) {
     // Report the line and column of the byte where parsing stopped.
     const std::size_t byte = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
@@ -322,6 +355,14 @@ json parse_text(const std::string& text, const Context& ctx) {
     // A number too large for a double (e.g. 1e1299): nlohmann reports it as out_of_range.
     ctx.fail("", std::string("a number does not fit a double (") + e.what() + ")");
   }
+  if (!duplicate.empty()) {
+    ctx.fail("",
+             "duplicate key \"" + duplicate + "\"" +
+                 (duplicate_parent.empty() ? std::string()
+                                           : " (in an object under \"" + duplicate_parent + "\")") +
+                 ": each key may be given once in an object (the first value would be lost)");
+  }
+  return parsed;
 }
 
 json parse_file(const std::string& path, const Context& ctx) {

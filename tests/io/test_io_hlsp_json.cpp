@@ -89,6 +89,17 @@ TEST(HlspJson, FormatListLengthsAndTypesAreChecked) {
             "ahqp_test_str.json: levels[1].A[0][1]: expected a number, got a string");
   EXPECT_EQ(error_of("missing.json", "{\"format\": \"hlsp-v1\", \"n\": 2}"),
             "ahqp_test_missing.json: levels: missing");
+  // Duplicate keys are refused (nlohmann alone keeps the last value, so a second "b" silently
+  // replaced the first), at the top level and inside a level.
+  EXPECT_EQ(error_of("dup.json", replaced(kValid, "\"n\": 3", "\"n\": 3, \"n\": 4")),
+            "ahqp_test_dup.json: duplicate key \"n\": each key may be given once in an object (the "
+            "first value would be lost)");
+  const std::string nested =
+      error_of("dup2.json", replaced(kValid, "\"b\": [2]", "\"b\": [2], \"b\": [5]"));
+  EXPECT_NE(nested.find("duplicate key \"b\" (in an object under \"levels\")"), std::string::npos)
+      << nested;
+  // The same key in two different objects is fine.
+  EXPECT_EQ(error_of("ok.json", kValid), "no error");
   const std::string broken = error_of("broken.json", "{\"format\": ");
   EXPECT_NE(broken.find("invalid JSON at line 1"), std::string::npos) << broken;
   EXPECT_EQ(error_of("none.json", "").find("ahqp_test_none.json: invalid JSON"), 0u);
