@@ -169,6 +169,11 @@ void LimitChecker::process(long tick, const RunLogSample& s, double dt) {
   dq_d_prev_ = s.dq_d;
   tau_prev_ = s.tau;
   t_prev_ = s.t;
+  // The Cartesian references must be finite whether or not the model states tool limits (a NaN
+  // in x_d or ẋ_d is a violation; the range is unbounded, so only non-finite values count).
+  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 7; ++c) recorder.range(k, -1, "x_d", s.x_d[c], -kUnbounded, kUnbounded);
+  for (int c = 0; c < 6; ++c) recorder.range(k, -1, "xdot_d", s.xdot_d[c], -kUnbounded, kUnbounded);
   if (limits.tool_linear_velocity_max > 0.0) {
     recorder.symmetric(k, -1, "xdot_d_linear", s.xdot_d.head<3>().norm(),
                        limits.tool_linear_velocity_max);

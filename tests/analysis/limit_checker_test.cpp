@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 
 namespace ahqp::analysis {
@@ -79,6 +81,23 @@ TEST(LimitChecker, PositionOutsideTheRangeAndNonFiniteValuesAreViolations) {
   }
   EXPECT_TRUE(position);
   EXPECT_TRUE(nan);
+}
+
+// A non-finite Cartesian reference is a violation even when the model states no tool limits
+// (before, a NaN in x_d went unreported).
+TEST(LimitChecker, NonFiniteCartesianReferencesAreViolations) {
+  RunLog log = cosine_run(0.05, 3.0, 100);
+  EXPECT_EQ(check_limits(log, panda_like_limits()).violation_count, 0);
+  log.samples[30].x_d[1] = std::nan("");
+  log.samples[40].xdot_d[4] = std::numeric_limits<double>::infinity();
+  const LimitCheckReport report = check_limits(log, panda_like_limits());
+  bool x_d = false, xdot_d = false;
+  for (const LimitViolation& v : report.violations) {
+    x_d |= v.tick == 30 && v.quantity == "x_d";
+    xdot_d |= v.tick == 40 && v.quantity == "xdot_d";
+  }
+  EXPECT_TRUE(x_d);
+  EXPECT_TRUE(xdot_d);
 }
 
 TEST(LimitChecker, StartingAtSpeedIsAnAccelerationFromRest) {
