@@ -302,31 +302,25 @@ HlspReference read_reference(const Context& ctx, const json& parent, int n, std:
 json parse_text(const std::string& text, const Context& ctx) {
   // Duplicate keys: nlohmann keeps the last value silently; every reader of the project refuses
   // them (issue 11.4), so the parser's key events are checked against the keys of each open object.
-  std::vector<std::set<std::string>> open_objects;
+  struct OpenObject {
+    std::set<std::string> keys;
+    std::string reading;  // the key whose value is being read (the parent of a nested object)
+  };
+  std::vector<OpenObject> open_objects;
   std::string duplicate, duplicate_parent;
-  std::vector<std::string> last_key;  // the key each open object is reading (its child's name)
   const json::parser_callback_t check_keys = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        open_objects.emplace_back();
-        last_key.emplace_back();
-        break;
-      case json::parse_event_t::object_end:
-        if (!open_objects.empty()) open_objects.pop_back();
-        if (!last_key.empty()) last_key.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!open_objects.empty() && parsed.is_string()) {
-          const std::string& key = parsed.get_ref<const std::string&>();
-          if (!open_objects.back().insert(key).second && duplicate.empty()) {
-            duplicate = key;
-            duplicate_parent = last_key.size() >= 2 ? last_key[last_key.size() - 2] : "";
-          }
-          last_key.back() = key;
-        }
-        break;
-      default:
-        break;
+    if (event == json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end && !open_objects.empty()) {
+      open_objects.pop_back();
+    } else if (event == json::parse_event_t::key && !open_objects.empty() && parsed.is_string()) {
+      const std::string& key = parsed.get_ref<const std::string&>();
+      if (!open_objects.back().keys.insert(key).second && duplicate.empty()) {
+        duplicate = key;
+        if (open_objects.size() >= 2)
+          duplicate_parent = open_objects[open_objects.size() - 2].reading;
+      }
+      open_objects.back().reading = key;
     }
     return true;
   };

@@ -4,16 +4,6 @@
 #include <algorithm>
 
 namespace ahqp::tasks {
-namespace {
-
-// Scales v down so that its norm is at most `cap` (an infinite cap leaves it unchanged).
-Eigen::Vector3d cap_norm(const Eigen::Vector3d& v, double cap) {
-  const double norm = v.norm();
-  return norm > cap ? Eigen::Vector3d(v * (cap / norm)) : v;
-}
-
-}  // namespace
-
 TargetTask::TargetTask(const Eigen::Isometry3d& X_Wt, const TargetTaskSettings& settings,
                        std::string name)
     : Task(std::move(name)), X_Wt_(X_Wt), X_Wt_filtered_(X_Wt), settings_(settings) {}

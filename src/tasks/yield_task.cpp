@@ -1,3 +1,4 @@
+#include <ahqp/tasks/so3.hpp>
 #include <ahqp/tasks/yield_task.hpp>
 
 #include <algorithm>
@@ -109,9 +110,8 @@ void YieldTask::advance(const TickContext& c) {
                              moment);
   }
   // Within the speed limits (norms, direction kept).
-  const double speed = wanted.head<3>().norm(), turn = wanted.tail<3>().norm();
-  if (speed > settings_.max_speed) wanted.head<3>() *= settings_.max_speed / speed;
-  if (turn > settings_.max_angular_speed) wanted.tail<3>() *= settings_.max_angular_speed / turn;
+  wanted.head<3>() = cap_norm(wanted.head<3>(), settings_.max_speed);
+  wanted.tail<3>() = cap_norm(wanted.tail<3>(), settings_.max_angular_speed);
   // Within the acceleration limits, from the tool velocity the last command asked for (J q̇_d of
   // the previous tick), not from this task's own last value: while the stack fades the task in,
   // or when a higher level holds the tool, the command lags v(F̂), and a velocity ramped on
@@ -120,13 +120,11 @@ void YieldTask::advance(const TickContext& c) {
   for (int j = 0; j < n; ++j) {
     for (int r = 0; r < m; ++r) commanded(r) += c.J(r, j) * c.dq_d_prev(j);
   }
-  Vector6d change = wanted - commanded;
-  const double dv = change.head<3>().norm(), dw = change.tail<3>().norm();
-  const double dv_max = settings_.max_acceleration * c.dt;
-  const double dw_max = settings_.max_angular_acceleration * c.dt;
-  if (dv > dv_max) change.head<3>() *= dv_max / dv;
-  if (dw > dw_max) change.tail<3>() *= dw_max / dw;
-  velocity_ = commanded + change;
+  const Vector6d change = wanted - commanded;
+  velocity_.head<3>() =
+      commanded.head<3>() + cap_norm(change.head<3>(), settings_.max_acceleration * c.dt);
+  velocity_.tail<3>() =
+      commanded.tail<3>() + cap_norm(change.tail<3>(), settings_.max_angular_acceleration * c.dt);
 }
 
 void YieldTask::write(const TickContext& context, TaskRows& rows) const {

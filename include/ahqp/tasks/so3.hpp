@@ -7,6 +7,13 @@
 
 namespace ahqp::tasks {
 
+/// v scaled down so that its norm is at most `cap`, direction kept (an infinite cap leaves it
+/// unchanged): the speed and acceleration caps of the Cartesian velocities.
+inline Eigen::Vector3d cap_norm(const Eigen::Vector3d& v, double cap) {
+  const double norm = v.norm();
+  return norm > cap ? Eigen::Vector3d(v * (cap / norm)) : v;
+}
+
 /// Rotation vector ω (‖ω‖ ∈ [0, π]) with exp([ω]×) = R. R must be a rotation matrix.
 Eigen::Vector3d log_rotation(const Eigen::Matrix3d& R);
 
