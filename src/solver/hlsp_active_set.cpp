@@ -451,8 +451,10 @@ void HlspWorkspace::finish_level(int k, LevelReport& report) {
     }
   }
   const int before = free_;
+  rank_certified_ = false;
   fix_rows_in_basis(count, hard_factorised);
   report.rank = before - free_;
+  report.rank_certified = rank_certified_;
   // The level's rows left unfixed are hard rows of every level below.
   for (int j = 0; j < num_soft_; ++j) {
     if (row_fixed_[soft_ids_[j]] == 0) hard_ids_[num_hard_++] = soft_ids_[j];

@@ -432,6 +432,13 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   // Fixed rows that span all of R^n fix every free direction: the rank is d, no basis is left to
   // update, and their projections and pivoted QR are not needed (the last level of a
   // whole-body stack, a regularisation of every variable, is the common case).
+  // A certificate kept from an earlier tick proves it in O(count·n) while the rows stay close to
+  // those it was made for (at any number of free directions: the test is cheaper than any QR).
+  if (count >= num_variables_ && fixed_rows_certified(count)) {
+    free_ = 0;
+    rank_certified_ = true;
+    return;
+  }
   if (count >= num_variables_ && d >= kSpanMinFree) {
     int& skip = gram_skip_[static_cast<std::size_t>(level_)];
     if (skip > 0) {
@@ -496,6 +503,23 @@ bool HlspWorkspace::fixed_rows_span_all(int count) {
   const int n = num_variables_;
   const double smallest = std::sqrt(kSpanEigenvalue) / std::sqrt(static_cast<double>(count));
   if (!(smallest > 100.0 * settings_->rank_tolerance)) return false;
+  weigh_fixed_rows(count);
+  const auto rows = gram_rows_.topRows(count);
+  gram_.triangularView<Eigen::Lower>().setZero();
+  gram_.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
+  if (span_rows_[static_cast<std::size_t>(level_)].rows() >= count) {
+    gram_copy_.triangularView<Eigen::Lower>() = gram_.triangularView<Eigen::Lower>();
+  }
+  gram_.diagonal().array() -= kSpanEigenvalue;
+  if (!detail::cholesky_lower_blocked(gram_.data(), gram_.outerStride(), n)) return false;
+  certify_fixed_rows(count);
+  return true;
+}
+
+// The fixed rows (fixed_ids_), each scaled to unit norm as the pivoted QR weighs them (a zero row
+// stays zero), into the first `count` rows of gram_rows_.
+void HlspWorkspace::weigh_fixed_rows(int count) {
+  const int n = num_variables_;
   const auto A = problem_->level(level_).A();
   auto rows = gram_rows_.topRows(count);
   // The equality rows come first in fixed_ids_, all of them and in their order (row c is
@@ -522,10 +546,72 @@ bool HlspWorkspace::fixed_rows_span_all(int count) {
       rows.row(c) = dense_rows_.col(id).transpose() * scale;
     }
   }
-  gram_.triangularView<Eigen::Lower>().setZero();
-  gram_.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
-  gram_.diagonal().array() -= kSpanEigenvalue;
-  return detail::cholesky_lower_blocked(gram_.data(), gram_.outerStride(), n);
+}
+
+// After fixed_rows_span_all succeeded (gram_ holds the Cholesky factor L of G − kSpanEigenvalue·I,
+// gram_copy_ G itself): a lower bound s on the smallest singular value of the weighted rows F,
+// kept with F for the ticks that follow. A few steps of inverse iteration with L estimate λ_min(G)
+// from above; the Cholesky factorisation of G − μ·I with μ a quarter of that estimate proves
+// λ_min(G) ≥ μ up to the rounding of G and of the factorisation (bounded by
+// 4·u·count·n·(count + n), as ‖G‖ ≤ count), hence σ_min(F) ≥ s = √(μ − that bound).
+void HlspWorkspace::certify_fixed_rows(int count) {
+  const int n = num_variables_;
+  const std::size_t k = static_cast<std::size_t>(level_);
+  span_count_[k] = 0;
+  Eigen::MatrixXd& kept = span_rows_[k];
+  if (kept.rows() < count) return;
+  const double* L = gram_.data();
+  const long ld = gram_.outerStride();
+  double* v = work_.data() + count;
+  for (int l = 0; l < n; ++l) v[l] = (l % 2 == 0 ? 1.0 : -0.75) + 0.01 * l;  // no special direction
+  double estimate = 0.0;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    double norm = std::sqrt(detail::dot(v, v, n));
+    for (int l = 0; l < n; ++l) v[l] /= norm;
+    // v ← (L Lᵀ)⁻¹ v: forward substitution by columns, then the backward one by dots.
+    for (int j = 0; j < n; ++j) {
+      const double* col = L + j * ld;
+      v[j] /= col[j];
+      const double s = v[j];
+      for (int i = j + 1; i < n; ++i) v[i] -= s * col[i];
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      const double* col = L + j * ld;
+      v[j] = (v[j] - detail::dot(col + j + 1, v + j + 1, n - 1 - j)) / col[j];
+    }
+    norm = std::sqrt(detail::dot(v, v, n));
+    if (!(norm > 0.0) || !std::isfinite(norm)) return;
+    estimate = 1.0 / norm;  // ≥ λ_min(L Lᵀ) for the normalised v of the step before
+  }
+  const double mu = 0.25 * (estimate + kSpanEigenvalue);
+  const double rounding = 4.0 * std::numeric_limits<double>::epsilon() * count * n * (count + n);
+  if (!(mu - rounding > kSpanEigenvalue)) return;  // no better than the test itself
+  gram_.triangularView<Eigen::Lower>() = gram_copy_.triangularView<Eigen::Lower>();
+  gram_.diagonal().array() -= mu;
+  if (!detail::cholesky_lower_blocked(gram_.data(), gram_.outerStride(), n)) return;
+  kept.topRows(count) = gram_rows_.topRows(count);
+  std::copy_n(fixed_ids_.begin(), count, span_ids_.begin() + static_cast<long>(k) * span_stride_);
+  span_sigma_[k] = std::sqrt(mu - rounding);
+  span_count_[k] = count;
+}
+
+// True when the level's certificate (certify_fixed_rows, an earlier tick) covers its fixed rows:
+// the same rows (ids) and, weighted, within s − √kSpanEigenvalue of the rows it was made for in
+// the Frobenius norm. As singular values move by at most the spectral norm of a change (Weyl),
+// which the Frobenius norm bounds, σ_min(F) ≥ √kSpanEigenvalue: what fixed_rows_span_all proves.
+bool HlspWorkspace::fixed_rows_certified(int count) {
+  const std::size_t k = static_cast<std::size_t>(level_);
+  if (span_count_[k] != count) return false;
+  const double smallest = std::sqrt(kSpanEigenvalue) / std::sqrt(static_cast<double>(count));
+  if (!(smallest > 100.0 * settings_->rank_tolerance)) return false;
+  const int* ids = span_ids_.data() + static_cast<long>(k) * span_stride_;
+  for (int c = 0; c < count; ++c) {
+    if (ids[c] != fixed_ids_[c]) return false;
+  }
+  weigh_fixed_rows(count);
+  const double distance = (gram_rows_.topRows(count) - span_rows_[k].topRows(count)).norm();
+  // The computed norm is within a relative 1e-12 of the exact one at these sizes.
+  return distance * (1.0 + 1e-12) <= span_sigma_[k] - std::sqrt(kSpanEigenvalue);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -97,7 +97,18 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
   fix_perm_.assign(static_cast<std::size_t>(largest_level) + 1, 0);
   gram_rows_.setZero(std::max(largest_level, 1), n);
   gram_.setZero(n, n);
+  gram_copy_.setZero(n, n);
   gram_skip_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
+  span_stride_ = largest_level + 1;
+  span_rows_.resize(static_cast<std::size_t>(std::max(max_levels_, 1)));
+  for (int k = 0; k < max_levels_; ++k) {
+    const LevelCapacity& c = capacity_[static_cast<std::size_t>(k)];
+    const int rows_k = c.max_equalities + total_rows(c);
+    if (rows_k >= n) span_rows_[static_cast<std::size_t>(k)].setZero(rows_k, n);
+  }
+  span_ids_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)) * span_stride_, 0);
+  span_count_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0);
+  span_sigma_.assign(static_cast<std::size_t>(std::max(max_levels_, 1)), 0.0);
 
   snapshot_x_.setZero(n);
   snapshot_basis_.setIdentity(n, n);
@@ -110,6 +121,7 @@ HlspWorkspace::HlspWorkspace(const HlspCapacity& capacity)
 
 void HlspWorkspace::reset_warm_start() {
   std::fill(warm_valid_.begin(), warm_valid_.end(), 0);
+  std::fill(span_count_.begin(), span_count_.end(), 0);
 }
 
 bool HlspWorkspace::fits(const HlspProblem& problem) const {
@@ -280,6 +292,7 @@ HlspError HlspWorkspace::solve(const HlspProblem& problem, const HlspSettings& s
     report_rows(k, x_scale, report);
     if (k >= solved) {
       report.rank = 0;
+      report.rank_certified = false;
       if (k > solved) {
         report.iterations = 0;
         report.restarted_cold = false;

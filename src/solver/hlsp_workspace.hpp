@@ -96,6 +96,9 @@ class HlspWorkspace {
   void fix_rows_in_basis(int count, bool hard_factorised);
   bool fix_rows_keeping_hard(int count);
   bool fixed_rows_span_all(int count);
+  void weigh_fixed_rows(int count);
+  bool fixed_rows_certified(int count);
+  void certify_fixed_rows(int count);
   bool update_kept_hard(const signed char* warm);
   void report_rows(int k, double x_scale, LevelReport& report) const;
 
@@ -137,6 +140,7 @@ class HlspWorkspace {
   bool restarted_cold_ = false;  // the current level was restarted by the anti-cycling guard
   bool kept_hard_ = false;       // the closed level left its hard factorisation for the next
   bool used_kept_ = false;       // the current level's warm start updated that factorisation
+  bool rank_certified_ = false;  // the closed level's rank came from a kept certificate
   std::vector<signed char> saved_sides_;
   std::vector<int> kept_ids_;   // scratch of try_warm_jump
   std::vector<int> order_ids_;  // scratch of factorize
@@ -168,8 +172,16 @@ class HlspWorkspace {
   std::vector<int> fix_perm_;
   // The full-rank test of a level's fixed rows (fixed_rows_span_all): the weighted rows
   // (rows × n), their Gram matrix (n × n), and per level the solves to skip it after it failed.
-  Eigen::MatrixXd gram_rows_, gram_;
+  Eigen::MatrixXd gram_rows_, gram_, gram_copy_;
   std::vector<int> gram_skip_;
+  // Per level, the certificate kept across ticks (docs/solver.md, "Fixed rows certified across
+  // ticks"): the weighted fixed rows it was made for (count × n, levels whose capacity holds at
+  // least n rows), their ids, a proven lower bound on their smallest singular value (0: none).
+  std::vector<Eigen::MatrixXd> span_rows_;
+  std::vector<int> span_ids_;  // [level * largest level + c]
+  std::vector<int> span_count_;
+  std::vector<double> span_sigma_;
+  int span_stride_ = 0;
 
   // The state after the first snapshot_levels_ levels of the last solve (0: none kept): what the
   // next level starts from, the problem and settings it came from, and those levels' reports.

@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <iterator>
 #include <string>
 
 namespace ahqp::solver {
@@ -176,6 +177,104 @@ TEST(HlspSolverFixedRank, LevelRanksMatchAnSvdOfTheFixedRows) {
     }
   }
   EXPECT_EQ(cases, 24);
+}
+
+// The certificate kept across ticks (docs/solver.md, "Certificates across ticks"): along a
+// sequence whose last level's rows drift from a full-rank set F0 to F1 = F0 (I − v vᵀ), with v a
+// unit direction the task above leaves free (so with F1 the two levels leave v free), and back
+// to F0 in one jump, every tick's ranks must match an SVD of that tick's rows, whether a kept
+// certificate or a factorisation decided them. The certificate must serve the tick after the
+// first (the rows moved by a thousandth of the way) and never a rank-deficient tick. Rows scaled by
+// 10^±3 (the certificate is on the normalised rows); the warm solves allocate nothing.
+TEST(HlspSolverFixedRank, CertificateKeptAcrossTicksFollowsTheRows) {
+  testing::RandomHierarchy random(29u);
+  int certified = 0;
+  int ticks = 0;
+  for (int n : {32, 48}) {
+    const Case c = make_case(random, n, LastLevel::kFullRank, 1e3);
+    DenseHierarchy h = c.h;
+    const Eigen::MatrixXd F0 = h.levels[2].A;
+    const Eigen::MatrixXd& task = h.levels[1].A;
+    Eigen::JacobiSVD<Eigen::MatrixXd> task_svd(task, Eigen::ComputeFullV);
+    const Eigen::VectorXd v = task_svd.matrixV().col(n - 1);  // task · v = 0
+    ASSERT_LT((task * v).norm(), 1e-10 * task.norm());
+    const Eigen::MatrixXd F1 = F0 - (F0 * v) * v.transpose();
+    const Eigen::VectorXd b0 = h.levels[2].b;
+    HlspProblem problem = testing::make_problem(h);
+    HlspSolver solver(problem.capacity());
+    // The way from F0 to F1 (0 to 1), slowly at first as a sequence of ticks drifts, then a
+    // jump back to F0.
+    const double way[] = {0.0, 1e-3, 2e-3,  4e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6,
+                          0.9, 0.99, 0.999, 1.0,  1.0,  0.0,  0.0, 1e-3};
+    for (int t = 0; t < static_cast<int>(std::size(way)); ++t) {
+      const double s = way[t];
+      h.levels[2].A = F0 + s * (F1 - F0);
+      h.levels[2].b = b0 + 1e-3 * t * Eigen::VectorXd::Ones(b0.size());
+      testing::fill_problem(h, problem);
+      const auto before = test_support::allocation_counts();
+      Eigen::internal::set_is_malloc_allowed(t == 0);
+      const HlspResult& result = solver.solve(problem);
+      Eigen::internal::set_is_malloc_allowed(true);
+      const auto allocations = test_support::allocation_counts() - before;
+      const std::string what = "n " + std::to_string(n) + ", tick " + std::to_string(t);
+      if (t > 0) EXPECT_EQ(allocations.cpp + allocations.c, 0) << what;
+      ASSERT_EQ(result.status, HlspStatus::kOptimal) << what;
+      const Eigen::MatrixXd above = h.levels[1].A;
+      const int expected = normalised_rank(stack(above, h.levels[2].A)) - normalised_rank(above);
+      EXPECT_EQ(result.levels[2].rank, expected) << what;
+      EXPECT_EQ(expected, s == 1.0 ? n - 1 - static_cast<int>(above.rows())
+                                   : n - static_cast<int>(above.rows()))
+          << what;
+      if (expected < n - static_cast<int>(above.rows())) {
+        EXPECT_FALSE(result.levels[2].rank_certified) << what;
+      } else if (const Eigen::VectorXd x = cascade(h); x.lpNorm<Eigen::Infinity>() < 500.0) {
+        // (Near F1 the unconstrained x grows beyond the limits, which then decide it.)
+        EXPECT_LT((result.x - x).lpNorm<Eigen::Infinity>(),
+                  1e-7 * std::max(1.0, x.lpNorm<Eigen::Infinity>()))
+            << what;
+      }
+      // The first tick makes the certificate, the next one uses it.
+      if (t == 1) EXPECT_TRUE(result.levels[2].rank_certified) << what;
+      EXPECT_FALSE(result.levels[0].rank_certified || result.levels[1].rank_certified) << what;
+      certified += result.levels[2].rank_certified ? 1 : 0;
+      ++ticks;
+    }
+  }
+  EXPECT_EQ(ticks, 34);  // 17 a size
+  EXPECT_GE(certified, 4);
+}
+
+// The rank-deficient rows nearest to those a certificate was made for (Eckart–Young: the
+// normalised rows less their smallest singular triple) must not be certified, whatever the drift
+// budget: the level right below the limits (all n directions free) so that its rank is the rank of
+// its own rows. The rows it was made for, after that tick, still are.
+TEST(HlspSolverFixedRank, NearestDeficientRowsAreNotCertified) {
+  testing::RandomHierarchy random(31u);
+  for (int n : {24, 40}) {
+    Case c = make_case(random, n, LastLevel::kFullRank, 1e3);
+    DenseHierarchy h = c.h;
+    h.levels.erase(h.levels.begin() + 1);  // limits, then the n + 3 rows
+    const Eigen::MatrixXd F0 = h.levels[1].A;
+    const Eigen::VectorXd norms = F0.rowwise().norm();
+    const Eigen::MatrixXd unit = norms.cwiseInverse().asDiagonal() * F0;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(unit, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::MatrixXd nearest =
+        norms.asDiagonal() * (unit - svd.singularValues()(n - 1) * svd.matrixU().col(n - 1) *
+                                         svd.matrixV().col(n - 1).transpose());
+    HlspProblem problem = testing::make_problem(h);
+    HlspSolver solver(problem.capacity());
+    const Eigen::MatrixXd* rows[] = {&F0, &F0, &nearest, &F0};
+    for (int t = 0; t < 4; ++t) {
+      h.levels[1].A = *rows[t];
+      testing::fill_problem(h, problem);
+      const HlspResult& result = solver.solve(problem);
+      const std::string what = "n " + std::to_string(n) + ", tick " + std::to_string(t);
+      ASSERT_EQ(result.status, HlspStatus::kOptimal) << what;
+      EXPECT_EQ(result.levels[1].rank, normalised_rank(h.levels[1].A)) << what;
+      EXPECT_EQ(result.levels[1].rank, t == 2 ? n - 1 : n) << what;
+      EXPECT_EQ(result.levels[1].rank_certified, t == 1 || t == 3) << what;
+    }
+  }
 }
 
 }  // namespace

@@ -19,6 +19,10 @@ struct LevelReport {
   /// The level's warm start updated the hard factorisation kept from the level above instead of
   /// factorising its hard working set again.
   bool kept_factorisation = false;
+  /// The level's rows fix every direction, and a certificate kept from an earlier solve (a
+  /// proven lower bound on their smallest singular value, still valid for this solve's rows)
+  /// showed it instead of a factorisation of them (docs/solver.md, "Certificates across ticks").
+  bool rank_certified = false;
 };
 
 /// Result of HlspSolver::solve. Sized at setup; a solve never allocates it again.
