@@ -16,10 +16,14 @@ constexpr double kRefineCondition = 1e4;
 // A level that fixes at most this many rows keeps the hard factorisation for the next level.
 constexpr int kKeepRows = 4;
 // The full-rank test of the fixed rows (fixed_rows_span_all) runs from this many free directions
-// on (below, the pivoted QR it replaces is cheaper than the Gram matrix), certifies a smallest
-// squared singular value of the normalised rows of at least kSpanEigenvalue, and after a failure
-// is skipped for kSpanRetry solves of that level.
+// on (below, the pivoted QR it replaces is cheaper than the Gram matrix), or from
+// kSpanMinFreeKept on when that is at least n / kSpanMinFreeKept: there the certificate it leaves
+// serves the next solves for O(count·n) each, which is below the QR's O(count·n·d) (scaling-n13's
+// last level: 16 rows, about 10 free directions). It certifies a smallest squared singular value
+// of the normalised rows of at least kSpanEigenvalue, and after a failure is skipped for
+// kSpanRetry solves of that level.
 constexpr int kSpanMinFree = 16;
+constexpr int kSpanMinFreeKept = 8;
 constexpr double kSpanEigenvalue = 1e-8;
 constexpr int kSpanRetry = 8;
 
@@ -439,7 +443,8 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
     rank_certified_ = true;
     return;
   }
-  if (count >= num_variables_ && d >= kSpanMinFree) {
+  if (count >= num_variables_ &&
+      (d >= kSpanMinFree || (d >= kSpanMinFreeKept && kSpanMinFreeKept * d >= num_variables_))) {
     int& skip = gram_skip_[static_cast<std::size_t>(level_)];
     if (skip > 0) {
       --skip;

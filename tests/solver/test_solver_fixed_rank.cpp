@@ -190,7 +190,7 @@ TEST(HlspSolverFixedRank, CertificateKeptAcrossTicksFollowsTheRows) {
   testing::RandomHierarchy random(29u);
   int certified = 0;
   int ticks = 0;
-  for (int n : {32, 48}) {
+  for (int n : {12, 32, 48}) {  // 12: 8 free directions at the last level
     const Case c = make_case(random, n, LastLevel::kFullRank, 1e3);
     DenseHierarchy h = c.h;
     const Eigen::MatrixXd F0 = h.levels[2].A;
@@ -240,8 +240,8 @@ TEST(HlspSolverFixedRank, CertificateKeptAcrossTicksFollowsTheRows) {
       ++ticks;
     }
   }
-  EXPECT_EQ(ticks, 34);  // 17 a size
-  EXPECT_GE(certified, 4);
+  EXPECT_EQ(ticks, 51);  // 17 a size
+  EXPECT_GE(certified, 6);
 }
 
 // The rank-deficient rows nearest to those a certificate was made for (Eckart–Young: the
@@ -250,7 +250,7 @@ TEST(HlspSolverFixedRank, CertificateKeptAcrossTicksFollowsTheRows) {
 // its own rows. The rows it was made for, after that tick, still are.
 TEST(HlspSolverFixedRank, NearestDeficientRowsAreNotCertified) {
   testing::RandomHierarchy random(31u);
-  for (int n : {24, 40}) {
+  for (int n : {10, 24, 40}) {
     Case c = make_case(random, n, LastLevel::kFullRank, 1e3);
     DenseHierarchy h = c.h;
     h.levels.erase(h.levels.begin() + 1);  // limits, then the n + 3 rows
