@@ -437,7 +437,8 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   // update, and their projections and pivoted QR are not needed (the last level of a
   // whole-body stack, a regularisation of every variable, is the common case).
   // A certificate kept from an earlier tick proves it in O(count·n) while the rows stay close to
-  // those it was made for (at any number of free directions: the test is cheaper than any QR).
+  // those it was made for (at any number of free directions: the check costs less than the
+  // projections of the rows alone).
   if (count >= num_variables_ && fixed_rows_certified(count)) {
     free_ = 0;
     rank_certified_ = true;
@@ -502,7 +503,8 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
 // ‖G‖ ≤ count). Then σ_min of their projection on any orthonormal basis Z is at least
 // σ_min = √kSpanEigenvalue too, and every step of the pivoted QR of (F Z)ᵀ finds a weighted
 // column norm of at least σ_min / √count, far above rank_tolerance (which is checked): that QR
-// would have found rank d. False otherwise (nothing else is changed). O(n²·count + n³/3), in
+// would have found rank d; the rows then also get a certificate for later solves
+// (certify_fixed_rows). False otherwise (nothing else is changed). O(n²·count + n³/3), in
 // Eigen's blocked kernels, against O(n·d·count + d²·count) for the projections and the QR.
 bool HlspWorkspace::fixed_rows_span_all(int count) {
   const int n = num_variables_;
