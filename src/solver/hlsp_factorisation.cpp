@@ -26,6 +26,11 @@ constexpr int kSpanMinFree = 16;
 constexpr int kSpanMinFreeKept = 8;
 constexpr double kSpanEigenvalue = 1e-8;
 constexpr int kSpanRetry = 8;
+// A level that fixes at least this many directions updates the basis in compact WY form, up to
+// kBlockedBasisMaxN variables: there Eigen's products keep their blocking buffers on the stack
+// (checked: no allocation in the warm solves of scaling-n120); beyond, one reflector at a time.
+constexpr int kBlockedBasisRank = 8;
+constexpr int kBlockedBasisMaxN = 120;
 
 // The rotation [u v] ← [u v]·[[c, −s], [s, c]] on two columns of n entries.
 inline void rotate_columns(double* u, double* v, int n, double c, double s) {
@@ -492,8 +497,49 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   // No level below needs the basis when no direction is left or this is the last level.
   if (rank == d || level_ + 1 >= problem_->num_levels()) return;
   if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
-  detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
+  if (rank >= kBlockedBasisRank && 2 * rank <= num_variables_ &&
+      num_variables_ <= kBlockedBasisMaxN) {
+    update_basis_blocked(d, rank);
+  } else {
+    detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
+  }
   for (int j = 0; j + rank < d; ++j) basis_.col(j) = basis_.col(j + rank);
+}
+
+// Z ← Z H_0 ⋯ H_{r−1} for the fixed rows' r reflectors (fix_qr_, d coordinates), in compact WY
+// form (Schreiber and Van Loan 1989): H_0 ⋯ H_{r−1} = I − V T Vᵀ, V the d × r unit lower
+// trapezoidal matrix of the reflectors, T upper triangular (T_ii = τ_i, T[0:i, i] =
+// −τ_i T[0:i, 0:i] V[:, 0:i]ᵀ v_i), so Z Q = Z − ((Z V) T) Vᵀ: three matrix products instead of
+// one pass over Z per reflector. Only the columns r..d−1 are formed (the first r are the fixed
+// directions, which the caller drops). fix_qr_ becomes V in place (R is not needed any more);
+// T and the products use the Gram test's buffers, free at this point.
+void HlspWorkspace::update_basis_blocked(int d, int r) {
+  const int n = num_variables_;
+  auto V = fix_qr_.topLeftCorner(d, r);
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < i; ++j) V(j, i) = 0.0;
+    V(i, i) = 1.0;
+  }
+  auto T = gram_copy_.topLeftCorner(r, r);
+  auto t = gram_copy_.block(0, r, r, 1);  // scratch column
+  for (int i = 0; i < r; ++i) {
+    const double tau = fix_tau_(i);
+    if (i > 0) {
+      t.topRows(i).noalias() = V.leftCols(i).transpose() * V.col(i);
+      for (int a = 0; a < i; ++a) {
+        double sum = 0.0;
+        for (int b = a; b < i; ++b) sum += T(a, b) * t(b, 0);
+        T(a, i) = -tau * sum;
+      }
+    }
+    T(i, i) = tau;
+    for (int j = i + 1; j < r; ++j) T(j, i) = 0.0;
+  }
+  auto W = gram_.topLeftCorner(n, r);
+  auto WT = gram_copy_.block(0, r, n, r);
+  W.noalias() = basis_.leftCols(d) * V;
+  WT.noalias() = W * T.triangularView<Eigen::Upper>();
+  basis_.middleCols(r, d - r).noalias() -= WT * V.bottomRows(d - r).transpose();
 }
 
 // True when the `count` fixed rows of the level (fixed_ids_), each scaled to unit norm as the

@@ -95,6 +95,7 @@ class HlspWorkspace {
   void finish_level(int k, LevelReport& report);
   void fix_rows_in_basis(int count, bool hard_factorised);
   bool fix_rows_keeping_hard(int count);
+  void update_basis_blocked(int d, int r);
   bool fixed_rows_span_all(int count);
   void weigh_fixed_rows(int count);
   bool fixed_rows_certified(int count);
