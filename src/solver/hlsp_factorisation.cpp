@@ -26,10 +26,13 @@ constexpr int kSpanMinFree = 16;
 constexpr int kSpanMinFreeKept = 8;
 constexpr double kSpanEigenvalue = 1e-8;
 constexpr int kSpanRetry = 8;
-// A level that fixes at least this many directions updates the basis in compact WY form, up to
-// kBlockedBasisMaxN variables: there Eigen's products keep their blocking buffers on the stack
-// (checked: no allocation in the warm solves of scaling-n120); beyond, one reflector at a time.
+// A level that fixes at least this many directions updates the basis in compact WY form, from
+// kBlockedBasisMinN variables (below, the products cost more than the passes: the humanoid's 36
+// variables, 2–4 % slower) up to kBlockedBasisMaxN: there Eigen's products keep their blocking
+// buffers on the stack (checked: no allocation in the warm solves of scaling-n120); elsewhere one
+// reflector at a time.
 constexpr int kBlockedBasisRank = 8;
+constexpr int kBlockedBasisMinN = 48;
 constexpr int kBlockedBasisMaxN = 120;
 
 // The rotation [u v] ← [u v]·[[c, −s], [s, c]] on two columns of n entries.
@@ -498,7 +501,7 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
   if (rank == d || level_ + 1 >= problem_->num_levels()) return;
   if (rotated) basis_.swap(rotated_);  // pointer swap, no allocation: rotated_ is rebuilt anyway
   if (rank >= kBlockedBasisRank && 2 * rank <= num_variables_ &&
-      num_variables_ <= kBlockedBasisMaxN) {
+      num_variables_ >= kBlockedBasisMinN && num_variables_ <= kBlockedBasisMaxN) {
     update_basis_blocked(d, rank);
   } else {
     detail::apply_q_right(fix_qr_, d, rank, fix_tau_.data(), basis_.leftCols(d), work_.data());
