@@ -24,6 +24,11 @@ constexpr int kKeepRows = 4;
 // kSpanRetry solves of that level.
 constexpr int kSpanMinFree = 16;
 constexpr int kSpanMinFreeKept = 8;
+// Up to this many variables only: beyond, the blocking buffers of Eigen's products in the Gram
+// matrix and the Cholesky panels leave the stack (EIGEN_STACK_ALLOCATION_LIMIT) and a warm solve
+// would allocate (10 allocations in 5 warm solves from n = 128 on, none at n = 120; counted), so
+// the pivoted QR decides there.
+constexpr int kSpanMaxN = 120;
 constexpr double kSpanEigenvalue = 1e-8;
 constexpr int kSpanRetry = 8;
 // A level that fixes at least this many directions updates the basis in compact WY form, from
@@ -452,7 +457,7 @@ void HlspWorkspace::fix_rows_in_basis(int count, bool hard_factorised) {
     rank_certified_ = true;
     return;
   }
-  if (count >= num_variables_ &&
+  if (count >= num_variables_ && num_variables_ <= kSpanMaxN &&
       (d >= kSpanMinFree || (d >= kSpanMinFreeKept && kSpanMinFreeKept * d >= num_variables_))) {
     int& skip = gram_skip_[static_cast<std::size_t>(level_)];
     if (skip > 0) {

@@ -277,5 +277,35 @@ TEST(HlspSolverFixedRank, NearestDeficientRowsAreNotCertified) {
   }
 }
 
+// Above the sizes where the Gram test's Eigen products keep their buffers on the stack (n = 128
+// on: main allocated 10 times in these 5 warm solves), the level's rank is decided without
+// allocating, and still matches an SVD; rows that move enough to need a decision every tick.
+TEST(HlspSolverFixedRank, LargeWarmSolvesDoNotAllocate) {
+  testing::RandomHierarchy random(37u);
+  const int n = 136;
+  const Case c = make_case(random, n, LastLevel::kFullRank, 1e3);
+  DenseHierarchy h = c.h;
+  const Eigen::MatrixXd F0 = h.levels[2].A;
+  const Eigen::MatrixXd drift = random.gaussian_matrix(static_cast<int>(F0.rows()), n);
+  HlspProblem problem = testing::make_problem(h);
+  HlspSolver solver(problem.capacity());
+  for (int t = 0; t < 6; ++t) {
+    h.levels[2].A = F0 + 0.05 * t * drift;
+    testing::fill_problem(h, problem);
+    const auto before = test_support::allocation_counts();
+    Eigen::internal::set_is_malloc_allowed(t == 0);
+    const HlspResult& result = solver.solve(problem);
+    Eigen::internal::set_is_malloc_allowed(true);
+    const auto allocations = test_support::allocation_counts() - before;
+    const std::string what = "tick " + std::to_string(t);
+    if (t > 0) EXPECT_EQ(allocations.cpp + allocations.c, 0) << what;
+    ASSERT_EQ(result.status, HlspStatus::kOptimal) << what;
+    const Eigen::MatrixXd above = h.levels[1].A;
+    EXPECT_EQ(result.levels[2].rank,
+              normalised_rank(stack(above, h.levels[2].A)) - normalised_rank(above))
+        << what;
+  }
+}
+
 }  // namespace
 }  // namespace ahqp::solver
