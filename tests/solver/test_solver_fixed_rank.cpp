@@ -131,6 +131,18 @@ Eigen::VectorXd cascade(const DenseHierarchy& h) {
   return x;
 }
 
+// One solve and the heap allocations it made (Eigen's own allowed only on the first, cold tick).
+const HlspResult& solve_counting(HlspSolver& solver, const HlspProblem& problem, bool cold,
+                                 long& allocations) {
+  const auto before = test_support::allocation_counts();
+  Eigen::internal::set_is_malloc_allowed(cold);
+  const HlspResult& result = solver.solve(problem);
+  Eigen::internal::set_is_malloc_allowed(true);
+  const auto counted = test_support::allocation_counts() - before;
+  allocations = counted.cpp + counted.c;
+  return result;
+}
+
 TEST(HlspSolverFixedRank, LevelRanksMatchAnSvdOfTheFixedRows) {
   testing::RandomHierarchy random(17u);
   int cases = 0;
@@ -211,13 +223,10 @@ TEST(HlspSolverFixedRank, CertificateKeptAcrossTicksFollowsTheRows) {
       h.levels[2].A = F0 + s * (F1 - F0);
       h.levels[2].b = b0 + 1e-3 * t * Eigen::VectorXd::Ones(b0.size());
       testing::fill_problem(h, problem);
-      const auto before = test_support::allocation_counts();
-      Eigen::internal::set_is_malloc_allowed(t == 0);
-      const HlspResult& result = solver.solve(problem);
-      Eigen::internal::set_is_malloc_allowed(true);
-      const auto allocations = test_support::allocation_counts() - before;
+      long allocations = 0;
+      const HlspResult& result = solve_counting(solver, problem, t == 0, allocations);
       const std::string what = "n " + std::to_string(n) + ", tick " + std::to_string(t);
-      if (t > 0) EXPECT_EQ(allocations.cpp + allocations.c, 0) << what;
+      if (t > 0) EXPECT_EQ(allocations, 0) << what;
       ASSERT_EQ(result.status, HlspStatus::kOptimal) << what;
       const Eigen::MatrixXd above = h.levels[1].A;
       const int expected = normalised_rank(stack(above, h.levels[2].A)) - normalised_rank(above);
@@ -292,13 +301,10 @@ TEST(HlspSolverFixedRank, LargeWarmSolvesDoNotAllocate) {
   for (int t = 0; t < 6; ++t) {
     h.levels[2].A = F0 + 0.05 * t * drift;
     testing::fill_problem(h, problem);
-    const auto before = test_support::allocation_counts();
-    Eigen::internal::set_is_malloc_allowed(t == 0);
-    const HlspResult& result = solver.solve(problem);
-    Eigen::internal::set_is_malloc_allowed(true);
-    const auto allocations = test_support::allocation_counts() - before;
+    long allocations = 0;
+    const HlspResult& result = solve_counting(solver, problem, t == 0, allocations);
     const std::string what = "tick " + std::to_string(t);
-    if (t > 0) EXPECT_EQ(allocations.cpp + allocations.c, 0) << what;
+    if (t > 0) EXPECT_EQ(allocations, 0) << what;
     ASSERT_EQ(result.status, HlspStatus::kOptimal) << what;
     const Eigen::MatrixXd above = h.levels[1].A;
     EXPECT_EQ(result.levels[2].rank,
