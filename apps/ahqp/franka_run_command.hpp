@@ -1,7 +1,9 @@
 // `ahqp run FILE --robot franka:HOST --out DIR`: the scenario's controller through libfranka
 // against the Panda (or `ahqp franka-sim`) at HOST (docs/franka.md). Exit status: 0 the run
-// completed, 1 a setup error (the file, the connection, a refused setting), 2 the run was stopped
-// (the controller's fault, the robot's reflex, a lost connection; the reason on stderr).
+// completed, 1 a setup error (the file, the connection, a refused setting, an output folder of
+// other files), 2 the run was stopped (the controller's fault, the robot's reflex, a lost
+// connection; the reason on stderr), 3 an output is missing or incomplete (log.csv is streamed
+// to DIR as the run goes, so a full disk or a writer that fell behind is reported here).
 #pragma once
 #ifdef AHQP_HAVE_FRANKA
 #include <ahqp/franka/franka_backend.hpp>
@@ -61,8 +63,11 @@ inline int run_on_robot_command(const std::string& command, const std::filesyste
 #else
   try {
     const scenario::Scenario s = scenario::load_scenario(file);
+    // Stale outputs of an earlier run go first; a folder of other files is refused.
+    scenario::prepare_output_folder(out_dir);
     franka::FrankaRunOptions options;
     options.host = o.robot.substr(prefix.size());
+    options.log_file = out_dir / "log.csv";  // streamed: bounded memory for any duration
     options.enforce_realtime = o.enforce_realtime;
     options.automatic_error_recovery = o.error_recovery;
     if (!o.cutoff_frequency.empty()) {
@@ -95,11 +100,14 @@ inline int run_on_robot_command(const std::string& command, const std::filesyste
         m["wall_time_s"].get<double>(), m["switches"].size(), m["max_solve_us"].get<double>(),
         filter);
     std::printf("wrote %zu file(s) to %s\n", out.files.size(), out_dir.string().c_str());
+    for (const std::string& error : out.errors) {
+      std::fprintf(stderr, "%s: output: %s\n", command.c_str(), error.c_str());
+    }
     if (!run.failure.empty()) {
       std::fprintf(stderr, "%s: %s\n", command.c_str(), run.failure.c_str());
       return 2;
     }
-    return 0;
+    return out.errors.empty() ? 0 : 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
     return 1;

@@ -113,6 +113,7 @@ scenario::RunResult run_scenario_on_franka(const scenario::Scenario& scenario,
   }
   result.limits = model.limits();
   constexpr double dt = 1e-3;
+  result.dt = dt;
 
   // Connect and configure (before the control loop: the robot refuses settings during a motion).
   std::optional<::franka::Robot> robot;
@@ -212,7 +213,7 @@ scenario::RunResult run_scenario_on_franka(const scenario::Scenario& scenario,
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (result.failure.empty()) result.failure = callback.failure();
-  result.log.samples.resize(static_cast<std::size_t>(callback.logged()));
+  callback.finish();  // the writer thread's last rows, log.csv closed, the figures of every tick
   return result;
 }
 

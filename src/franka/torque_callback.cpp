@@ -1,5 +1,9 @@
 #include "torque_callback.hpp"
+#include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/analysis/recovery.hpp>
+#include <ahqp/analysis/run_log.hpp>
 #include <ahqp/controller/control_loop.hpp>
+#include <ahqp/scenario/scenario_metrics.hpp>
 #include <ahqp/tasks/target_task.hpp>
 
 #include <franka/lowpass_filter.h>
@@ -7,9 +11,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <thread>
+#include <vector>
 
 namespace ahqp::franka {
 namespace {
@@ -66,12 +74,138 @@ class CallbackRobot final : public robot::RobotInterface {
   Eigen::Vector3d f_ext_ = Eigen::Vector3d::Zero();
 };
 
-// Logs each step into the run's preallocated samples (rows sized at setup, text reserved).
+// One log row as the callback hands it over: the row, and the tool position and the torque
+// beyond gravity (RunResult::tool_position, tau_dev) computed with it.
+struct LogRow {
+  analysis::RunLogSample sample;
+  Eigen::Vector3d tool = Eigen::Vector3d::Zero();
+  double tau_dev = 0.0;
+};
+
+// A single-producer single-consumer ring of log rows, every slot sized at setup: the callback
+// claims a slot, fills it and publishes it (no allocation, no lock: two atomic counters); the
+// writer thread reads the oldest published slot and pops it. A full ring refuses a claim.
+class RowRing {
+ public:
+  RowRing(std::size_t capacity, const LogRow& blank)
+      : rows_(std::max<std::size_t>(2, capacity), blank) {}
+  LogRow* claim() {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_.load(std::memory_order_acquire) >= rows_.size()) return nullptr;
+    return &rows_[head % rows_.size()];
+  }
+  void publish() {
+    head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+  }
+  const LogRow* front() const {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_.load(std::memory_order_acquire)) return nullptr;
+    return &rows_[tail % rows_.size()];
+  }
+  void pop() { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
+ private:
+  std::vector<LogRow> rows_;
+  std::atomic<std::size_t> head_{0}, tail_{0};
+};
+
+// The writer thread's side: takes the rows off the ring into log.csv (when streamed), the limit
+// check and the recovery figures (every row), and keeps every stride-th row in `result`. Not
+// real-time: it may block on the disk; the callback never waits for it.
+class LogDrain {
+ public:
+  LogDrain(RowRing& ring, scenario::RunResult& result, const scenario::Scenario& scenario,
+           const robot::RobotModel& model, const FrankaRunOptions& options, long ticks,
+           const analysis::RunLogSample& blank)
+      : ring_(ring),
+        result_(result),
+        checker_(model.limits(), 7),
+        recovery_(model.limits(), 7, scenario::recovery_settings(scenario)) {
+    if (!options.log_file.empty()) {
+      writer_.emplace(options.log_file, 7);  // throws RunLogError naming the file
+      result.log_file = options.log_file;
+    }
+    const long most = std::max(1L, options.max_kept_rows);
+    stride_ = (ticks + most - 1) / most;
+    result.log_stride = stride_;
+    const auto kept = static_cast<std::size_t>((ticks + stride_ - 1) / stride_);
+    result.log.samples.assign(kept, blank);
+    result.tool_position.reserve(kept);
+    result.tau_dev.reserve(kept);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~LogDrain() { finish(); }
+  LogDrain(const LogDrain&) = delete;
+  LogDrain& operator=(const LogDrain&) = delete;
+
+  // Joins the thread (after it took every published row) and fills the result.
+  void finish() {
+    if (finished_) return;
+    finished_ = true;
+    stop_.store(true, std::memory_order_release);
+    if (thread_.joinable()) thread_.join();
+    drain();
+    const auto kept = static_cast<std::size_t>((rows_ + stride_ - 1) / stride_);
+    if (kept < result_.log.samples.size()) result_.log.samples.resize(kept);
+    result_.ticks_run = rows_;
+    result_.limit_report = checker_.finish();
+    result_.recovery_report = recovery_.finish();
+    if (writer_) {
+      try {
+        writer_->close();
+      } catch (const std::exception& e) {
+        result_.log_error = e.what();
+      }
+    }
+  }
+  long rows() const { return rows_; }
+
+ private:
+  void run() {
+    while (!stop_.load(std::memory_order_acquire)) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  void drain() {
+    for (const LogRow* row = ring_.front(); row != nullptr; row = ring_.front()) {
+      take(*row);
+      ring_.pop();
+    }
+  }
+  void take(const LogRow& row) {
+    if (writer_) writer_->write(row.sample);
+    checker_.add(row.sample);
+    recovery_.add(row.sample);
+    if (rows_ % stride_ == 0) {
+      const auto k = static_cast<std::size_t>(rows_ / stride_);
+      if (k < result_.log.samples.size()) {
+        result_.log.samples[k] = row.sample;
+        result_.tool_position.push_back(row.tool);
+        result_.tau_dev.push_back(row.tau_dev);
+      }
+    }
+    ++rows_;
+  }
+
+  RowRing& ring_;
+  scenario::RunResult& result_;
+  std::optional<analysis::RunLogWriter> writer_;
+  analysis::LimitChecker checker_;
+  analysis::RecoveryTracker recovery_;
+  long stride_ = 1;
+  long rows_ = 0;
+  std::atomic<bool> stop_{false};
+  bool finished_ = false;
+  std::thread thread_;
+};
+
+// Logs each step into a slot of the ring (every slot sized at setup, text reserved).
 class LogObserver final : public controller::StepObserver {
  public:
-  LogObserver(scenario::RunResult& result, const robot::RobotModel& model,
-              const CallbackRobot& robot)
-      : result_(result), model_(model), robot_(robot), probe_(model) {}
+  LogObserver(RowRing& ring, scenario::RunResult& result, const robot::RobotModel& model,
+              const CallbackRobot& robot, const LogRow& blank)
+      : ring_(ring), result_(result), model_(model), robot_(robot), probe_(model), last_(blank) {}
   // The row of the next step: the callback's tick (the robot's clock), not the step count, so
   // that ticks without a step (lost packets, the robot holding between two motions) keep the
   // log on one time base; fill() repeats the last row over them.
@@ -79,22 +213,17 @@ class LogObserver final : public controller::StepObserver {
   // Rows logged_ .. row_-1 had no step: the last row again, at their time, status no_step.
   void fill() {
     if (logged_ == 0) return;
-    while (logged_ < row_ && static_cast<std::size_t>(logged_) < result_.log.samples.size()) {
-      const auto k = static_cast<std::size_t>(logged_);
-      analysis::RunLogSample& sample = result_.log.samples[k];
-      sample = result_.log.samples[k - 1];
-      sample.t = static_cast<double>(logged_) * kDt;
-      sample.status.assign("no_step");
-      result_.tool_position.push_back(result_.tool_position.back());
-      result_.tau_dev.push_back(result_.tau_dev.back());
+    while (logged_ < row_) {
+      last_.sample.t = static_cast<double>(logged_) * kDt;
+      last_.sample.status.assign("no_step");
+      hand_over();
       ++logged_;
     }
   }
   void on_step(const controller::StepRecord& r) override {
-    const auto k = static_cast<std::size_t>(row_);
-    if (k >= result_.log.samples.size() || r.data == nullptr) return;
+    if (r.data == nullptr) return;
     const controller::ControllerData& data = *r.data;
-    analysis::RunLogSample& sample = result_.log.samples[k];
+    analysis::RunLogSample& sample = last_.sample;
     sample.t = static_cast<double>(row_) * kDt;
     sample.behaviour.assign(to_string(data.behaviour));
     sample.q = r.state->q;
@@ -110,10 +239,10 @@ class LogObserver final : public controller::StepObserver {
     if (data.saturated) sample.status += "+tau_saturated";
     if (data.rate_limited) sample.status += "+rate_limited";
     robot::update(model_, probe_, r.state->q, zero_);
-    result_.tool_position.push_back(
-        robot::frame_pose(model_, probe_, model_.tool_frame()).translation());
-    result_.tau_dev.push_back((data.tau - robot::gravity(probe_)).cwiseAbs().maxCoeff());
+    last_.tool = robot::frame_pose(model_, probe_, model_.tool_frame()).translation();
+    last_.tau_dev = (data.tau - robot::gravity(probe_)).cwiseAbs().maxCoeff();
     result_.max_solve_us = std::max(result_.max_solve_us, data.solve_us);
+    hand_over();
     logged_ = row_ + 1;
   }
   void start(const Eigen::Isometry3d& X_Wa0) {
@@ -123,18 +252,44 @@ class LogObserver final : public controller::StepObserver {
     hemisphere_d_ = hemisphere_a_;
   }
   long logged() const { return logged_; }
+  long lost() const { return lost_; }
 
  private:
+  // Copies the row into the ring (sizes match: no allocation); a full ring loses it.
+  void hand_over() {
+    LogRow* slot = ring_.claim();
+    if (slot == nullptr) {
+      ++lost_;
+      return;
+    }
+    slot->sample = last_.sample;
+    slot->tool = last_.tool;
+    slot->tau_dev = last_.tau_dev;
+    ring_.publish();
+  }
+
+  RowRing& ring_;
   scenario::RunResult& result_;
   const robot::RobotModel& model_;
   const CallbackRobot& robot_;
   robot::RobotData probe_;
+  LogRow last_;
   Eigen::VectorXd zero_ = Eigen::VectorXd::Zero(7);
   Eigen::Vector4d hemisphere_a_ = Eigen::Vector4d(1, 0, 0, 0);
   Eigen::Vector4d hemisphere_d_ = Eigen::Vector4d(1, 0, 0, 0);
   long logged_ = 0;
   long row_ = 0;
+  long lost_ = 0;
 };
+
+LogRow blank_row() {
+  LogRow row;
+  analysis::RunLogSample& blank = row.sample;
+  blank.q = blank.dq = blank.q_d = blank.dq_d = blank.tau = Eigen::VectorXd::Zero(7);
+  blank.behaviour.reserve(16);
+  blank.status.reserve(64);
+  return row;
+}
 
 bool finite(const Array7& a) {
   return std::all_of(a.begin(), a.end(), [](double v) { return std::isfinite(v); });
@@ -152,23 +307,19 @@ struct TorqueCallback::Impl {
         options(o),
         result(r),
         adapter(m.joint_names()),
-        observer(r, m, adapter),
+        ticks(std::max(1L, std::lround(s.duration / kDt))),
+        blank(blank_row()),
+        ring(o.log_buffer_rows, blank),
+        drain(ring, r, s, m, o, ticks, blank.sample),
+        observer(ring, r, m, adapter, blank),
         loop(c, adapter, &observer),
-        robot_gravity(m),
-        ticks(std::max(1L, std::lround(s.duration / kDt))) {
+        robot_gravity(m) {
     // The documented stop's damping: the controller's K_qd (N·m·s/rad).
     const Eigen::VectorXd& K_qd = c.settings().K_qd;
     for (std::size_t i = 0; i < 7; ++i) {
       damping[i] = K_qd.size() == 7 ? K_qd(static_cast<Eigen::Index>(i)) : 10.0;
     }
     r.log.num_joints = 7;
-    analysis::RunLogSample blank;
-    blank.q = blank.dq = blank.q_d = blank.dq_d = blank.tau = Eigen::VectorXd::Zero(7);
-    blank.behaviour.reserve(16);
-    blank.status.reserve(64);
-    r.log.samples.assign(static_cast<std::size_t>(ticks), blank);
-    r.tool_position.reserve(static_cast<std::size_t>(ticks));
-    r.tau_dev.reserve(static_cast<std::size_t>(ticks));
     r.switches.reserve(256);
   }
 
@@ -202,13 +353,16 @@ struct TorqueCallback::Impl {
   FrankaRunOptions options;
   scenario::RunResult& result;
   CallbackRobot adapter;
+  long ticks;
+  LogRow blank;
+  RowRing ring;
+  LogDrain drain;  // after the ring (it reads it) and before the observer (it fills it)
   LogObserver observer;
   controller::ControlLoop loop;
   // The gravity the robot adds itself, from our model with the load the robot was told (none).
   robot::RobotData robot_gravity;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7), zero = Eigen::VectorXd::Zero(7);
   Array7 damping{};
-  long ticks;
   long k = -1;       // this callback's tick since the start (lost packets advance it too)
   long last_ms = 0;  // the robot's time stamp of the last call (ms)
   std::size_t next_target = 0;
@@ -312,7 +466,9 @@ TorqueCallback::TorqueCallback(const scenario::Scenario& scenario, const robot::
                                controller::Controller& controller, tasks::TargetTask* target,
                                const FrankaRunOptions& options, scenario::RunResult& result)
     : impl_(std::make_unique<Impl>(scenario, model, controller, target, options, result)) {}
-TorqueCallback::~TorqueCallback() = default;
+TorqueCallback::~TorqueCallback() {
+  if (impl_) finish();
+}
 
 ::franka::Torques TorqueCallback::operator()(const ::franka::RobotState& state,
                                              ::franka::Duration period) {
@@ -339,6 +495,16 @@ void TorqueCallback::load_told(const robot::Payload& load) {
     }
   }
   m.pending = -1;
+}
+void TorqueCallback::finish() {
+  Impl& m = *impl_;
+  m.drain.finish();
+  const long lost = m.observer.lost();
+  if (lost > 0 && m.result.log_error.empty()) {
+    m.result.log_error = std::to_string(lost) + " log row(s) lost: the log writer fell " +
+                         "behind the " + std::to_string(m.options.log_buffer_rows) +
+                         "-row buffer (the log, its limit check and figures miss them)";
+  }
 }
 std::string TorqueCallback::failure() const {
   return impl_->failure.data();

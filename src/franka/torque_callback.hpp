@@ -28,9 +28,9 @@ namespace ahqp::franka {
 class TorqueCallback {
  public:
   /// `controller` must stay alive and be reset by the first call (the callback does it from the
-  /// first state); `result` receives the log (sized here for the scenario's duration), the
-  /// switches and the figures. `target` (may be null) gets the scenario's target events. Setup:
-  /// allocates.
+  /// first state); `result` receives the switches at once and the log and its figures at
+  /// finish() (bounded memory: FrankaRunOptions::log_file, max_kept_rows, log_buffer_rows).
+  /// `target` (may be null) gets the scenario's target events. Setup: allocates.
   TorqueCallback(const scenario::Scenario& scenario, const robot::RobotModel& model,
                  controller::Controller& controller, tasks::TargetTask* target,
                  const FrankaRunOptions& options, scenario::RunResult& result);
@@ -55,6 +55,12 @@ class TorqueCallback {
   /// and moves on to the next grasp. Before the first call (a grasp at t = 0), the controller's
   /// ramp starts after its reset. Setup time: not real-time.
   void load_told(const robot::Payload& load);
+
+  /// The end of the log (setup time, after the last call): waits for the writer thread to take
+  /// every row, closes options.log_file, and fills `result`: the kept rows (every log_stride-th),
+  /// the limit and recovery reports over every tick, ticks_run, log_error. Idempotent; the
+  /// destructor calls it.
+  void finish();
 
   /// Set once the callback has entered its stop (the reason and the time), else empty.
   std::string failure() const;

@@ -299,7 +299,8 @@ void read_disturbances(const Reader& r, const YAML::Node& node, Scenario& s) {
     f.duration = r.number(d["duration"], name + ".duration", 1e-6);
     f.direction = r.vector3(d["direction"], name + ".direction");
     if (f.direction.norm() < 1e-9) r.fail(d["direction"], name + ".direction", "must be non-zero");
-    f.magnitude = r.number(d["magnitude"], name + ".magnitude", 0.0);
+    // Capped (sim::kMaxPushMagnitude): a larger push is a collision, not an interaction.
+    f.magnitude = r.number(d["magnitude"], name + ".magnitude", 0.0, sim::kMaxPushMagnitude);
     if (d["profile"]) {
       f.profile = r.choice<sim::ImpulseProfile>(d["profile"], name + ".profile",
                                                 {{"half_sine", sim::ImpulseProfile::kHalfSine},

@@ -249,6 +249,7 @@ Json common_metrics(const Scenario& scenario, const RunResult& run) {
   m["kind"] = std::string(to_string(scenario.kind));
   m["duration_s"] = simulated;
   m["ticks"] = ticks;
+  m["dt_s"] = run.dt;  // the log's period: `ahqp check` beside this file expects it
   m["realtime_factor"] = run.wall_time_s > 0.0 ? simulated / run.wall_time_s : 0.0;
   m["wall_time_s"] = run.wall_time_s;
   m["max_limit_violation"] = report.max_excess;

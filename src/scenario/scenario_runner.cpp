@@ -161,6 +161,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     }
   }();
   const double dt = plant.period();
+  result.dt = dt;
 
   Eigen::VectorXd q0 = model.home();
   if (scenario.initial_q) {

@@ -17,6 +17,9 @@ std::string ForceImpulse::validate() const {
     out << "direction: expected a finite non-zero vector";
   } else if (!(magnitude >= 0.0) || !std::isfinite(magnitude)) {
     out << "magnitude: " << magnitude << ", expected a finite force >= 0 N";
+  } else if (magnitude > kMaxPushMagnitude) {
+    out << "magnitude: " << magnitude << " N, expected at most " << kMaxPushMagnitude
+        << " N (a larger push is a collision, not an interaction)";
   }
   return out.str();
 }

@@ -10,7 +10,13 @@
 #include <franka/rate_limiting.h>
 #include <gtest/gtest.h>
 
+#include <ahqp/analysis/limit_checker.hpp>
+#include <ahqp/analysis/run_log.hpp>
+
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -28,6 +34,17 @@ bool finite(const std::array<double, 7>& a) {
   return true;
 }
 
+// Tick k of a motion that started at k = 0, its allocations added to `allocations`.
+::franka::Torques counted_call(Rig& rig, int k, long& allocations) {
+  const auto before = allocation_counts();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const ::franka::Torques out = (*rig.callback)(rig.state, ::franka::Duration(k == 0 ? 0 : 1));
+  Eigen::internal::set_is_malloc_allowed(true);
+  const auto used = allocation_counts() - before;
+  allocations += used.cpp + used.c;
+  return out;
+}
+
 TEST(TorqueCallback, CommandsAreRateLimitedGravityFreeAndAllocationFree) {
   Rig rig;
   robot::RobotData g_data(rig.model);
@@ -36,12 +53,7 @@ TEST(TorqueCallback, CommandsAreRateLimitedGravityFreeAndAllocationFree) {
   for (int k = 0; k < 3000; ++k) {
     rig.measure();
     const std::array<double, 7> tau_last = rig.state.tau_J_d;
-    const auto before = allocation_counts();
-    Eigen::internal::set_is_malloc_allowed(false);
-    const ::franka::Torques out = (*rig.callback)(rig.state, ::franka::Duration(k == 0 ? 0 : 1));
-    Eigen::internal::set_is_malloc_allowed(true);
-    const auto used = allocation_counts() - before;
-    allocations += used.cpp + used.c;
+    const ::franka::Torques out = counted_call(rig, k, allocations);
     ASSERT_TRUE(finite(out.tau_J)) << "tick " << k;
     ASSERT_FALSE(out.motion_finished) << "tick " << k;
     // libfranka's limit: at most kMaxTorqueRate · 1 ms from the last desired torque (zero at
@@ -67,6 +79,8 @@ TEST(TorqueCallback, CommandsAreRateLimitedGravityFreeAndAllocationFree) {
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(free_ticks, 2900);
   EXPECT_EQ(rig.callback->logged(), 3000);
+  rig.callback->finish();  // the writer thread's rows
+  EXPECT_EQ(rig.result.ticks_run, 3000);
   EXPECT_TRUE(rig.callback->failure().empty());
   // The reach moved the tool towards the person's position (the controller really ran).
   const Eigen::Vector3d p = rig.result.tool_position.back();
@@ -246,6 +260,8 @@ TEST(TorqueCallback, PayloadGraspEndsTheMotionAndResumesWithTheLoad) {
   EXPECT_GT(checked, 100);
   // One log row per tick of the robot's clock, the gap's six without a step.
   ASSERT_EQ(rig.callback->logged(), 200);
+  rig.callback->finish();
+  ASSERT_EQ(rig.result.log.samples.size(), 200u);
   int no_step = 0;
   for (long k = 0; k < 200; ++k) {
     const auto& row = rig.result.log.samples[static_cast<std::size_t>(k)];
@@ -254,6 +270,60 @@ TEST(TorqueCallback, PayloadGraspEndsTheMotionAndResumesWithTheLoad) {
   }
   EXPECT_EQ(no_step, 6);
   EXPECT_TRUE(rig.callback->failure().empty());
+}
+
+TEST(TorqueCallback, TheLogIsStreamedWithBoundedMemory) {
+  // A 120 s scenario: the callback used to size 120000 rows at setup (about 2.5 GB for the
+  // documented 3600 s). Now the rows go through a fixed ring to a writer thread that streams
+  // log.csv and keeps every log_stride-th row (at most max_kept_rows).
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("ahqp_callback_log_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  FrankaRunOptions options;
+  options.cutoff_frequency = 1000.0;
+  options.log_file = dir / "log.csv";
+  options.max_kept_rows = 1000;
+  options.log_buffer_rows = 4096;
+  Rig rig(120.0);
+  rig.callback.reset();
+  rig.result = scenario::RunResult{};
+  rig.callback.emplace(rig.scenario, rig.model, *rig.controller, rig.target, options, rig.result);
+  EXPECT_LE(rig.result.log.samples.capacity(), 1000u);
+  EXPECT_LE(rig.result.tool_position.capacity(), 1000u);
+  EXPECT_LE(rig.result.tau_dev.capacity(), 1000u);
+  EXPECT_EQ(rig.result.log_stride, 120);
+  long allocations = 0;
+  constexpr int kTicks = 2400;
+  for (int k = 0; k < kTicks; ++k) {
+    rig.measure();
+    const ::franka::Torques out = counted_call(rig, k, allocations);
+    rig.apply(out);
+  }
+  EXPECT_EQ(allocations, 0);
+  rig.callback->finish();
+  EXPECT_TRUE(rig.result.log_error.empty()) << rig.result.log_error;
+  EXPECT_EQ(rig.result.ticks_run, kTicks);
+  // The file holds every tick on the 1 ms time base; the kept rows are its every 120th.
+  const analysis::RunLog file = analysis::read_run_log(options.log_file);
+  ASSERT_EQ(file.samples.size(), static_cast<std::size_t>(kTicks));
+  EXPECT_NEAR(analysis::check_time_column(file, options.log_file, 1e-3), 1e-3, 1e-12);
+  ASSERT_EQ(rig.result.log.samples.size(), static_cast<std::size_t>(kTicks / 120));
+  ASSERT_EQ(rig.result.tool_position.size(), rig.result.log.samples.size());
+  for (std::size_t i = 0; i < rig.result.log.samples.size(); ++i) {
+    const analysis::RunLogSample& kept = rig.result.log.samples[i];
+    const analysis::RunLogSample& row = file.samples[i * 120];
+    EXPECT_NEAR(kept.t, row.t, 1e-12);
+    EXPECT_LE((kept.q - row.q).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + row.q.norm()));
+  }
+  // The limit check and the recovery figures cover every tick, not the kept rows only.
+  ASSERT_TRUE(rig.result.limit_report.has_value());
+  EXPECT_EQ(rig.result.limit_report->ticks, kTicks);
+  const analysis::LimitCheckReport whole = analysis::check_limits(file, rig.model.limits());
+  EXPECT_EQ(rig.result.limit_report->violation_count, whole.violation_count);
+  EXPECT_EQ(rig.result.limit_report->tau_saturated_ticks, whole.tau_saturated_ticks);
+  ASSERT_TRUE(rig.result.recovery_report.has_value());
+  fs::remove_all(dir);
 }
 
 TEST(TorqueCallback, EndsAtTheScenarioDuration) {

@@ -4,6 +4,7 @@
 
 #include <ahqp/io/controller_config.hpp>
 #include <ahqp/robot/robot_model.hpp>
+#include <ahqp/sim/force_impulse.hpp>
 
 #include <gtest/gtest.h>
 
@@ -145,6 +146,29 @@ TEST(ScenarioFile, OutOfRangeAndWrongLengthAreErrors) {
   EXPECT_NE(length.find("length.yaml:7:"), std::string::npos) << length;
   EXPECT_NE(length.find("expected a list of 3 numbers, got 2 entries"), std::string::npos)
       << length;
+}
+
+TEST(ScenarioFile, APushAboveTheCapIsRefused) {
+  // sim::kMaxPushMagnitude (500 N): a larger push is a collision, not an interaction.
+  const auto push = [](double magnitude) {
+    return header() +
+           "disturbances:\n  - {t: 1, duration: 0.1, direction: [0, -1, 0], magnitude: " +
+           std::to_string(magnitude) + "}\n";
+  };
+  const std::string message = error_of("push_cap", push(501.0));
+  EXPECT_NE(message.find("push_cap.yaml:8:"), std::string::npos) << message;
+  EXPECT_NE(message.find("disturbances[0].magnitude: expected a number in [0, 500], got 501"),
+            std::string::npos)
+      << message;
+  const ahqp::scenario::Scenario at_cap = load_scenario(write_scenario("push_at_cap", push(500.0)));
+  ASSERT_EQ(at_cap.disturbances.size(), 1u);
+  EXPECT_EQ(at_cap.disturbances[0].magnitude, 500.0);
+  // The schedule refuses it too (the soak and the API build pushes without the reader).
+  ahqp::sim::ForceImpulse big;
+  big.magnitude = 600.0;
+  EXPECT_NE(big.validate().find("at most 500 N"), std::string::npos) << big.validate();
+  big.magnitude = ahqp::sim::kMaxPushMagnitude;
+  EXPECT_EQ(big.validate(), "");
 }
 
 TEST(ScenarioFile, MissingRequiredAndMissingFilesAreErrors) {

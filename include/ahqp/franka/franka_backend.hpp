@@ -6,6 +6,8 @@
 #include <ahqp/scenario/scenario_runner.hpp>
 
 #include <array>
+#include <cstddef>
+#include <filesystem>
 #include <string>
 
 namespace ahqp::franka {
@@ -42,6 +44,15 @@ struct FrankaRunOptions {
   /// switches it off (the in-process controller has no filter).
   double cutoff_frequency = kDefaultTorqueCutoffHz;
   CollisionBehavior collision = interaction_collision_behavior();
+  /// Where log.csv is streamed as the run goes (empty: no file). The callback hands each row to
+  /// a ring of log_buffer_rows rows, which a writer thread drains into the file, the limit check
+  /// and the recovery figures (every tick); RunResult::log keeps every log_stride-th row only
+  /// (at most max_kept_rows), as the in-process run with RunOptions::log_file: bounded memory
+  /// for any duration. Rows the ring had no room for (the writer fell behind by
+  /// log_buffer_rows ms) are counted in RunResult::log_error, never waited for.
+  std::filesystem::path log_file;
+  long max_kept_rows = 30000;
+  std::size_t log_buffer_rows = 8192;
 };
 
 /// Runs `scenario`'s controller on the robot at options.host for the scenario's duration and

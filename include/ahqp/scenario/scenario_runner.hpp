@@ -115,7 +115,9 @@ struct RunResult {
   /// The recovery figures over every tick (analysis::RecoveryTracker, recovery_settings()), as
   /// the run went; empty: computed from `log` (every row kept).
   std::optional<analysis::RecoveryReport> recovery_report;
-  long ticks_run = 0;              ///< control ticks simulated
+  long ticks_run = 0;  ///< control ticks simulated
+  /// The control period of the run (s): the log's Δt (metrics.json dt_s; `ahqp check` expects it).
+  double dt = 1e-3;
   long log_stride = 1;             ///< RunResult::log holds ticks 0, log_stride, 2 log_stride, ...
   std::filesystem::path log_file;  ///< where the full log was streamed (RunOptions::log_file)
   std::string log_error;           ///< empty, or why log_file is incomplete (e.g. a full disk)

@@ -13,12 +13,19 @@ enum class ImpulseProfile {
   kHalfSine,   ///< F sin(π (t − t0) / T): impulse = 2 F T / π
 };
 
+/// The largest push a scenario or the soak may script (peak force, N). Twice the largest
+/// quasi-static contact force ISO/TS 15066 (Table A.2) allows for any body region (220 N,
+/// thighs and knees; transient contacts may reach twice the quasi-static value) is 440 N: a
+/// larger push is a collision, not an interaction the controller is meant to ride out, and it
+/// is refused rather than simulated (docs/scenarios.md).
+inline constexpr double kMaxPushMagnitude = 500.0;
+
 /// One push.
 struct ForceImpulse {
   double start_time = 0.0;                               ///< s
   double duration = 0.1;                                 ///< s, > 0
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< normalised on use, non-zero
-  double magnitude = 10.0;                               ///< peak force, N, >= 0
+  double magnitude = 10.0;  ///< peak force, N, in [0, kMaxPushMagnitude]
   ImpulseProfile profile = ImpulseProfile::kHalfSine;
 
   /// The first problem found, naming the field; empty when valid.
