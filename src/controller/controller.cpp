@@ -88,6 +88,7 @@ ControllerError ControllerSettings::validate(int n) {
       !(speed_guard_fraction > 0.0) || !std::isfinite(speed_guard_fraction) ||
       !(speed_guard_gain >= 0.0) || !std::isfinite(speed_guard_gain) ||
       !(overspeed_factor >= 1.0) || std::isnan(overspeed_factor) || !supervisor.valid() ||
+      !(brake_catch_fraction >= 0.0 && brake_catch_fraction <= 0.5) ||
       !(measurement_filter_time >= 0.0) || !std::isfinite(measurement_filter_time) ||
       !gravity_estimate.valid() || solver.validate() != solver::HlspError::kNone) {
     return ControllerError::kBadSettings;
@@ -166,7 +167,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
   data_.dq_d_safe = data_.ddq_d_safe = zero;
   data_.q_read_prev = data_.dq_read_prev = data_.q_bridged = data_.dq_bridged = zero;
   data_.q_lag_fresh = data_.dq_lag_fresh = zero;
-  data_.dq_rest = zero;
+  data_.dq_rest = data_.q_catch = zero;
   data_.chi = Eigen::VectorXd::Zero(layout.num_variables());
   data_.chi_other = data_.chi;
   reset(model.home(), zero);
@@ -316,6 +317,7 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   data_.bridged_ticks = 0;
   data_.dq_rest = dq;
   data_.rest_run = 0;
+  data_.brake_caught = false;
   data_.status = data_.fault = TickStatus::kOk;
   data_.safe_state = data_.braking = data_.saturated = data_.rate_limited = false;
   data_.ticks = data_.tau_saturated_ticks = data_.rate_limited_ticks = 0;
@@ -370,7 +372,7 @@ TickStatus Controller::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
   }
   if (data_.braking) {
     if (!braking_done(reading)) {
-      braking_command();
+      braking_command(true);
       return data_.status;
     }
     leave_braking();
@@ -678,6 +680,7 @@ void Controller::enter_braking() {
   data_.braking = true;
   ++data_.braking_entries;
   data_.rest_run = 0;
+  data_.brake_caught = false;
   data_.dq_rest = data_.context.dq;
   if (!data_.q_d_safe.allFinite()) data_.q_d_safe = data_.q_valid;
   if (!data_.dq_d_safe.allFinite() || !data_.ddq_d_safe.allFinite()) {
@@ -686,7 +689,7 @@ void Controller::enter_braking() {
   }
 }
 
-void Controller::braking_command() {
+void Controller::braking_command(bool fresh) {
   data_.status = TickStatus::kBraking;
   ++data_.braking_ticks;
   brake_references();
@@ -696,6 +699,24 @@ void Controller::braking_command() {
   // arm was pushed away from, so the torque only takes the arm's energy out.
   data_.tau_unlimited = c.g;
   data_.tau_unlimited -= settings_.K_brake.cwiseProduct(c.dq);
+  // Once the arm is slow (a fresh in-range measurement), a spring holds it where it slowed: the
+  // gravity model's error would otherwise sink it at Δg / K_brake and it would never come to rest.
+  const robot::JointLimits& limits = model_.limits();
+  const double f = settings_.brake_catch_fraction;
+  const Eigen::VectorXd& dq_max = limits.dq_max;
+  if (!fresh || !(f > 0.0)) {
+    data_.brake_caught = false;
+  } else if (!data_.brake_caught) {
+    if ((data_.dq_rest.array().abs() <= f * dq_max.array()).all()) {
+      data_.brake_caught = true;
+      data_.q_catch = c.q.cwiseMax(limits.q_min).cwiseMin(limits.q_max);
+    }
+  } else if ((data_.dq_rest.array().abs() > 2.0 * f * dq_max.array()).any()) {
+    data_.brake_caught = false;
+  }
+  if (data_.brake_caught) {
+    data_.tau_unlimited += settings_.K_qp.cwiseProduct(data_.q_catch - c.q);
+  }
   limit_fallback_output();
 }
 
@@ -722,6 +743,7 @@ bool Controller::braking_done(Reading reading) {
 
 void Controller::leave_braking() {
   data_.braking = false;
+  data_.brake_caught = false;
   ++data_.braking_exits;
   data_.rest_run = 0;
   // Back to the constrained behaviour from where the arm came to rest: the references re-anchored

@@ -49,7 +49,7 @@ TEST(Braking, PushedBeyondTheSpeedRangeBrakesFromEachFreshMeasurementThenReturns
   dq(0) = 2.5 * limits.dq_max(0);
   dq(5) = -2.2 * limits.dq_max(5);
   Eigen::VectorXd tau_prev = controller.data().tau;
-  int braking = 0, returned_at = -1;
+  int braking = 0, returned_at = -1, caught_at = -1;
   for (int k = 0; k < 3000 && returned_at < 0; ++k) {
     q += dq * 1e-3;
     const TickStatus status = controller.tick(q, dq);
@@ -60,8 +60,22 @@ TEST(Braking, PushedBeyondTheSpeedRangeBrakesFromEachFreshMeasurementThenReturns
     if (status == TickStatus::kBraking) {
       ++braking;
       ASSERT_TRUE(d.braking);
-      // The torque of this tick's measurement (before the output stage), never an old one.
-      const Eigen::VectorXd expected = braking_torque(q, dq, K_brake);
+      // The torque of this tick's measurement (before the output stage), never an old one; once
+      // the arm is slow (every speed at most brake_catch_fraction q̇_max), plus the spring that
+      // holds it where it slowed.
+      Eigen::VectorXd expected = braking_torque(q, dq, K_brake);
+      if (d.brake_caught) {
+        if (caught_at < 0) {
+          caught_at = k;
+          for (int i = 0; i < 7; ++i) {
+            ASSERT_LE(std::abs(dq(i)), 0.25 * limits.dq_max(i)) << "caught while fast, tick " << k;
+          }
+          ASSERT_LE((d.q_catch - q).cwiseAbs().maxCoeff(), 1e-3) << "caught away from the arm";
+        }
+        expected += controller.settings().K_qp.cwiseProduct(d.q_catch - d.context.q);
+      } else {
+        ASSERT_LT(caught_at, 0) << "released at tick " << k << " without a new push";
+      }
       ASSERT_LE((d.tau_unlimited - expected).cwiseAbs().maxCoeff(), 1e-9) << "tick " << k;
       // The references brake to rest within their limits.
       for (int i = 0; i < 7; ++i) {
@@ -78,6 +92,7 @@ TEST(Braking, PushedBeyondTheSpeedRangeBrakesFromEachFreshMeasurementThenReturns
     dq *= std::exp(-1e-3 / 0.06);
   }
   EXPECT_GT(braking, 100);
+  EXPECT_GT(caught_at, 0) << "the slow arm was never caught";
   ASSERT_GE(returned_at, 0) << "never left the braking mode";
   const ControllerData& d = controller.data();
   EXPECT_EQ(d.braking_entries, 1);

@@ -106,6 +106,28 @@ TEST(ScenarioSafety, HardSidewaysPushIsBrakedToRest) {
   }
 }
 
+TEST(ScenarioSafety, HardPushWithAWrongGravityModelComesToRest) {
+  // Link masses x0.5 and x1.5 against the controller's model: the braking mode's damping alone
+  // let the arm sink at Δg / K_brake (joint 4 at 0.17 rad/s for the 3 s after a 250 N push), so
+  // it never came to rest and the mode never ended. The catch holds it where it slowed.
+  for (const std::string& scale : {"0.5", "1.5"}) {
+    Edited e("disturbance.yaml", "hard_push_masses");
+    const std::size_t from = e.text.find("\ndisturbances:");
+    ASSERT_NE(from, std::string::npos);
+    e.text.resize(from + 1);
+    e.text +=
+        "disturbances:\n  - {t: 1.0, duration: 0.15, direction: [0, -1, 0], magnitude: 250}\n";
+    replace(e.text, "duration: 10.5", "duration: 4.0");
+    replace(e.text, "  scene: ../models/scenes/panda_table.xml",
+            "  scene: ../models/scenes/panda_table.xml\n  link_mass_scale: [" + scale + ", " +
+                scale + ", " + scale + ", " + scale + ", " + scale + ", " + scale + ", " + scale +
+                "]");
+    const nlohmann::ordered_json m = e.run();
+    expect_recovered(m, e.result, "masses x" + scale);
+    EXPECT_LT(m["braking_ticks"].get<int>(), 2000) << scale;  // braked, then back in control
+  }
+}
+
 TEST(ScenarioSafety, HardHandInTheLiftIsBrakedToRest) {
   Edited e("lift.yaml", "hard_hand");
   replace(e.text, "force_limit: 60.0", "force_limit: 200.0");

@@ -65,6 +65,14 @@ struct ControllerTunables {
   double overspeed_factor = 1.05;
   double rest_filter_time = 0.02;
   int rest_ticks = 50;
+  /// The braking mode catches a slow arm: once every low-passed |q̇_i| is at most
+  /// brake_catch_fraction q̇_max,i with a fresh in-range measurement, the joint spring K_qp holds
+  /// it where it is (q_c = q̂ of that tick, clamped into the ranges): τ = g(q) + K_qp (q_c − q)
+  /// − K_brake q̇. Damping alone lets an arm whose gravity model is wrong sink at Δg / K_brake
+  /// for ever (masses x0.5 after a 250 N push: joint 4 at 0.17 rad/s, never at rest, so the mode
+  /// never ended). Released (damping only) while a joint is faster than twice that or the
+  /// measurement leaves the range. In [0, 0.5]; 0: off.
+  double brake_catch_fraction = 0.25;
   /// s: time constant T of the joint-position estimate the references and the supervisor are
   /// computed from (MeasurementFilter: the measured q̇ carries the motion, the measured q corrects
   /// its drift; no lag for a motion the velocity measures). 0: the measured q as read.
@@ -150,6 +158,9 @@ struct ControllerData {
   /// The braking mode's low-passed measured q̇ and its consecutive at-rest ticks.
   Eigen::VectorXd dq_rest;
   int rest_run = 0;
+  /// The braking mode's catch (ControllerSettings::brake_catch_fraction): engaged, and where.
+  bool brake_caught = false;
+  Eigen::VectorXd q_catch;
 };
 
 /// The controller. Only the constructor and reset() allocate; tick() never allocates, throws,
@@ -242,7 +253,7 @@ class Controller {
   /// The output stage shared by the safe state and the braking mode.
   void limit_fallback_output();
   void enter_braking();
-  void braking_command();
+  void braking_command(bool fresh = false);
   /// A fresh measurement beyond overspeed_factor q̇_max on some joint.
   bool overspeed() const;
   /// True once the braking mode may end (in range, at rest for rest_ticks).
