@@ -371,6 +371,7 @@ struct TorqueCallback::Impl {
   std::optional<robot::Payload> initial_load;  // told before the first call
   int switches_seen = 0;
   bool stopping = false;
+  bool finished = false;  // finish() done
   long stop_ticks = 0;
   std::array<char, 256> failure{};
 };
@@ -498,12 +499,17 @@ void TorqueCallback::load_told(const robot::Payload& load) {
 }
 void TorqueCallback::finish() {
   Impl& m = *impl_;
+  if (m.finished) return;
+  m.finished = true;
   m.drain.finish();
   const long lost = m.observer.lost();
-  if (lost > 0 && m.result.log_error.empty()) {
-    m.result.log_error = std::to_string(lost) + " log row(s) lost: the log writer fell " +
-                         "behind the " + std::to_string(m.options.log_buffer_rows) +
-                         "-row buffer (the log, its limit check and figures miss them)";
+  if (lost > 0) {
+    // Beside a write error of the file, if any: both are why the log is incomplete.
+    if (!m.result.log_error.empty()) m.result.log_error += "; ";
+    m.result.log_error += std::to_string(lost) +
+                          " log row(s) lost: the log writer fell behind the " +
+                          std::to_string(m.options.log_buffer_rows) +
+                          "-row buffer (the log, its limit check and figures miss them)";
   }
 }
 std::string TorqueCallback::failure() const {

@@ -13,7 +13,11 @@
 #include <ahqp/analysis/limit_checker.hpp>
 #include <ahqp/analysis/run_log.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cmath>
 #include <filesystem>
@@ -323,6 +327,46 @@ TEST(TorqueCallback, TheLogIsStreamedWithBoundedMemory) {
   EXPECT_EQ(rig.result.limit_report->violation_count, whole.violation_count);
   EXPECT_EQ(rig.result.limit_report->tau_saturated_ticks, whole.tau_saturated_ticks);
   ASSERT_TRUE(rig.result.recovery_report.has_value());
+  fs::remove_all(dir);
+}
+
+TEST(TorqueCallback, AWriterThatFallsBehindLosesRowsAndSaysSoButNeverBlocksTheCallback) {
+  // log.csv is a pipe nobody reads: once its buffer (64 KiB, about 100 rows) is full the writer
+  // thread blocks in the write, the 16-row ring fills, and the callback must go on without it.
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("ahqp_callback_fifo_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path fifo = dir / "log.csv";
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const int reader =
+      open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // so that the writer's open returns
+  ASSERT_GE(reader, 0);
+  std::signal(SIGPIPE, SIG_IGN);
+  FrankaRunOptions options;
+  options.cutoff_frequency = 1000.0;
+  options.log_file = fifo;
+  options.log_buffer_rows = 16;
+  Rig rig(2.0);
+  rig.callback.reset();
+  rig.result = scenario::RunResult{};
+  rig.callback.emplace(rig.scenario, rig.model, *rig.controller, rig.target, options, rig.result);
+  long allocations = 0;
+  for (int k = 0; k < 2000; ++k) {
+    rig.measure();
+    const ::franka::Torques out = counted_call(rig, k, allocations);
+    ASSERT_TRUE(finite(out.tau_J)) << "tick " << k;
+    rig.apply(out);
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(rig.callback->logged(), 2000);  // every tick handed over (or counted as lost)
+  close(reader);  // the blocked write fails (EPIPE), the writer thread ends
+  rig.callback->finish();
+  EXPECT_NE(rig.result.log_error.find("log row(s) lost: the log writer fell behind the 16-row"),
+            std::string::npos)
+      << rig.result.log_error;
+  EXPECT_LT(rig.result.ticks_run, 2000);
   fs::remove_all(dir);
 }
 
