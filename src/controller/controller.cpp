@@ -103,7 +103,7 @@ Controller::Controller(const robot::RobotModel& model, Stack stack, ControllerSe
       supervisor_(settings_.supervisor, 256, model.num_joints()),
       measurement_filter_(model.num_joints()),
       lag_(model.num_joints()),
-      gravity_(model, settings_.gravity_estimate) {
+      gravity_(model, settings_.gravity_estimate, settings_.dt) {
   const int n = model.num_joints();
   const tasks::VariableLayout layout = stack_.layout();
   if (layout.n != n || !layout.valid()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ahqp::controller {
 namespace {
@@ -22,11 +23,13 @@ bool GravityEstimatorSettings::valid() const {
          finite_non_negative(mass_fraction) && finite_non_negative(payload_mass) &&
          finite_non_negative(payload_reach) && finite_non_negative(payload_offset) &&
          finite_non_negative(friction_torque) && finite_non_negative(limit_fraction) &&
-         finite_non_negative(freeze_level) && finite_non_negative(freeze_time);
+         finite_non_negative(freeze_level) && finite_non_negative(freeze_time) &&
+         finite_non_negative(learn_delay) && learn_delay <= kMaxLearnDelay &&
+         std::isfinite(transient_sigma) && transient_sigma > 0.0;
 }
 
 GravityEstimator::GravityEstimator(const robot::RobotModel& model,
-                                   const GravityEstimatorSettings& settings)
+                                   const GravityEstimatorSettings& settings, double dt)
     : model_(model), settings_(settings), n_(model.num_joints()) {
   const int n = n_, N = 4 * n;
   prior_.resize(N);
@@ -66,6 +69,26 @@ GravityEstimator::GravityEstimator(const robot::RobotModel& model,
   limit_ = settings_.limit_fraction * model.limits().tau_max;
   r_ = integral_ = p_ = Eigen::VectorXd::Zero(n);
   H_prev_ = Eigen::MatrixXd::Zero(n, n);
+  // Sized for at most kMaxLearnDelay (longer settings are refused by valid()) and 10⁴ ticks.
+  const double delay = std::min(settings_.learn_delay, GravityEstimatorSettings::kMaxLearnDelay);
+  const double ticks = dt > 0.0 && delay > 0.0 ? std::round(delay / dt) : 0.0;
+  delay_ = static_cast<int>(std::clamp(ticks, 0.0, 10000.0));
+  line_Y_ = Eigen::MatrixXd::Zero(n, N * delay_);
+  line_z_ = Eigen::MatrixXd::Zero(n, delay_);
+  line_nu_ = Eigen::MatrixXd::Zero(n, delay_);
+  nu_ = persisted_ = Eigen::VectorXd::Zero(n);
+  line_w_ = Eigen::VectorXd::Zero(delay_);
+  dY_ = Eigen::MatrixXd::Zero(n, N);
+  dYP_ = Eigen::MatrixXd::Zero(n, N);
+  change_ = Eigen::VectorXd::Zero(n);
+  since_transient_ = std::numeric_limits<double>::infinity();
+}
+
+void GravityEstimator::clear_delay_line() {
+  head_ = 0;
+  filled_ = 0;
+  line_w_.setZero();
+  hold_left_ = 0.0;
 }
 
 void GravityEstimator::reset(const robot::RobotData& data,
@@ -79,6 +102,9 @@ void GravityEstimator::reset(const robot::RobotData& data,
   integral_ = p_;
   anchored_ = true;
   window_left_ = settings_.identify_time;
+  clear_delay_line();
+  since_transient_ = std::numeric_limits<double>::infinity();
+  transients_ = 0;
 }
 
 void GravityEstimator::reanchor(const robot::RobotData& data,
@@ -88,6 +114,7 @@ void GravityEstimator::reanchor(const robot::RobotData& data,
   p_.noalias() = H_prev_ * dq;
   integral_ = p_;
   anchored_ = true;
+  clear_delay_line();  // observations from before the braking mode are not learned
 }
 
 void GravityEstimator::identify(double duration) {
@@ -119,19 +146,40 @@ void GravityEstimator::regressor(const robot::RobotData& data,
   }
 }
 
-void GravityEstimator::learn(const Eigen::VectorXd& z, double weight, double forget_fraction) {
+bool GravityEstimator::transient(const Eigen::Ref<const Eigen::MatrixXd>& Y_old,
+                                 const Eigen::Ref<const Eigen::VectorXd>& z_old) {
+  // d = (z − Y θ) − (z_old − Y_old θ): with θ's error ε, d = ΔY ε + noise for a gravity error.
+  dY_ = Y_;
+  dY_ -= Y_old;
+  change_ = z_;
+  change_ -= z_old;
+  change_.noalias() -= dY_ * theta_;
+  dYP_.noalias() = dY_ * P_;
+  const double noise2 = 2.0 * settings_.noise * settings_.noise;
+  for (int i = 0; i < n_; ++i) {
+    const double variance = dYP_.row(i).dot(dY_.row(i)) + noise2;
+    const double bound = settings_.transient_sigma * std::sqrt(std::max(variance, 0.0)) +
+                         2.0 * settings_.friction_torque;
+    if (!(std::abs(change_(i)) <= bound)) return true;
+  }
+  return false;
+}
+
+void GravityEstimator::learn(const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                             const Eigen::Ref<const Eigen::VectorXd>& z, double weight,
+                             double forget_fraction) {
   if (forget_fraction > 0.0) P_ += forget_fraction * P0_;
   if (!(weight > 0.0) || !std::isfinite(weight)) return;
   // Kalman update of θ with z = Y θ + v, v ~ N(0, noise² / weight).
-  PYt_.noalias() = P_ * Y_.transpose();
-  S_.noalias() = Y_ * PYt_;
+  PYt_.noalias() = P_ * Y.transpose();
+  S_.noalias() = Y * PYt_;
   S_.diagonal().array() += settings_.noise * settings_.noise / weight;
   llt_.compute(S_);
   if (llt_.info() != Eigen::Success) return;
   gain_ = PYt_.transpose();
   llt_.solveInPlace(gain_);  // S⁻¹ (P Yᵀ)ᵀ; the gain is its transpose
   innovation_ = z;
-  innovation_.noalias() -= Y_ * theta_;
+  innovation_.noalias() -= Y * theta_;
   // Within ±friction_torque of the prediction, friction can explain the residual: not learned.
   for (int i = 0; i < n_; ++i) {
     const double v = innovation_(i);
@@ -170,13 +218,56 @@ const Eigen::VectorXd& GravityEstimator::update(
   regressor(data, Y_);
   if (settings_.enabled) {
     z_ = -r_;  // the true gravity minus the model's (plus friction and external torques)
-    if (window_left_ > 0.0 && allow_window) {
+    const bool window = window_left_ > 0.0 && allow_window;
+    if (window) {
       window_left_ -= dt;
       const double forget =
           settings_.identify_forget > 0.0 ? std::min(1.0, dt / settings_.identify_forget) : 1.0;
-      learn(z_, 1.0, forget);
-    } else if (weight > 0.0) {
-      learn(z_, weight, 0.0);
+      learn(Y_, z_, 1.0, forget);
+    }
+    if (delay_ == 0) {
+      if (!window && weight > 0.0) learn(Y_, z_, weight, 0.0);
+    } else {
+      since_transient_ += dt;
+      hold_left_ = std::max(0.0, hold_left_ - dt);
+      const int N = 4 * n_;
+      if (filled_ == delay_ && !window) {
+        // The oldest observation: learned now, unless the torque jumped since it was made.
+        const auto Y_old = line_Y_.middleCols(static_cast<Eigen::Index>(head_) * N, N);
+        const auto z_old = line_z_.col(head_);
+        if (transient(Y_old, z_old)) {
+          ++transients_;
+          since_transient_ = 0.0;
+          hold_left_ = settings_.freeze_time;
+          line_w_.setZero();
+        } else if (hold_left_ <= 0.0 && line_w_(head_) > 0.0) {
+          // Only the part of its innovation that persisted since (same sign, smallest size).
+          nu_ = z_;
+          nu_.noalias() -= Y_ * theta_;
+          for (int i = 0; i < n_; ++i) {
+            const double first = line_nu_(i, head_);
+            double kept = std::min(std::abs(first), first >= 0.0 ? nu_(i) : -nu_(i));
+            for (int k = 1; k < delay_ && kept > 0.0; ++k) {
+              const double v = line_nu_(i, (head_ + k) % delay_);
+              kept = std::min(kept, first >= 0.0 ? v : -v);
+            }
+            persisted_(i) = first != 0.0 && kept > 0.0 ? kept / std::abs(first) : 0.0;
+          }
+          // z_eff = Y θ + persisted ⊙ (z − Y θ) at the old configuration (nu_ as scratch).
+          nu_.noalias() = Y_old * theta_;
+          change_ = z_old;
+          change_ -= nu_;
+          nu_ += persisted_.cwiseProduct(change_);
+          learn(Y_old, nu_, line_w_(head_), 0.0);
+        }
+      }
+      line_Y_.middleCols(static_cast<Eigen::Index>(head_) * N, N) = Y_;
+      line_z_.col(head_) = z_;
+      line_nu_.col(head_) = z_;
+      line_nu_.col(head_).noalias() -= Y_ * theta_;
+      line_w_(head_) = window || hold_left_ > 0.0 ? 0.0 : weight;
+      head_ = (head_ + 1) % delay_;
+      filled_ = std::min(filled_ + 1, delay_);
     }
     torque_.noalias() = Y_ * theta_;
     torque_ = torque_.cwiseMax(-limit_).cwiseMin(limit_);

@@ -642,10 +642,11 @@ void detail::read_gravity_estimate(const Reader& r, const YAML::Node& node,
                                    const std::string& field,
                                    controller::GravityEstimatorSettings& v) {
   r.check_keys(node, field,
-               {"enabled", "observer_gain", "identify_time", "identify_forget", "identify_at_grasp",
-                "learn_in_motion", "learn_distance", "learn_acceleration", "learn_speed", "noise",
-                "mass_fraction", "payload_mass", "payload_reach", "payload_offset",
-                "friction_torque", "limit_fraction", "freeze_level", "freeze_time"});
+               {"enabled",           "observer_gain",   "identify_time",   "identify_forget",
+                "identify_at_grasp", "learn_in_motion", "learn_distance",  "learn_acceleration",
+                "learn_speed",       "noise",           "mass_fraction",   "payload_mass",
+                "payload_reach",     "payload_offset",  "friction_torque", "limit_fraction",
+                "freeze_level",      "freeze_time",     "learn_delay",     "transient_sigma"});
   const auto at = [&](const char* key) { return field + "." + key; };
   if (node["enabled"]) v.enabled = r.boolean(node["enabled"], at("enabled"));
   if (node["learn_in_motion"])
@@ -667,9 +668,14 @@ void detail::read_gravity_estimate(const Reader& r, const YAML::Node& node,
         {"learn_speed", &v.learn_speed}}) {
     if (node[key]) *value = r.number(node[key], at(key), 0.0);
   }
+  // The delay line holds learn_delay / dt observations (at most 1 s of them).
+  if (node["learn_delay"])
+    v.learn_delay = r.number(node["learn_delay"], at("learn_delay"), 0.0,
+                             controller::GravityEstimatorSettings::kMaxLearnDelay);
   for (const auto& [key, value] :
        {std::pair<const char*, double*>{"learn_distance", &v.learn_distance},
         {"learn_acceleration", &v.learn_acceleration},
+        {"transient_sigma", &v.transient_sigma},
         {"noise", &v.noise}}) {
     if (node[key]) *value = r.number_above(node[key], at(key), 0.0);
   }

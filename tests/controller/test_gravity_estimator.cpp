@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace ahqp::controller {
@@ -101,6 +102,9 @@ TEST(GravityEstimator, IdentifiesAnUnknownPayloadAtOnePoseWithinTheWindow) {
 TEST(GravityEstimator, LearnsAcrossPosesAndPredictsAnUnseenOne) {
   GravityEstimatorSettings settings;
   settings.friction_torque = 0.0;
+  // The arm is placed at each pose at once, which the transient gate (rightly) takes for a jump of
+  // the torque; a moving arm goes there continuously. The gate is tested on its own below.
+  settings.transient_sigma = 1e9;
   GravityEstimator estimator(panda(), settings);
   RestingArm arm(estimator);
   const robot::Payload payload = test_payload();
@@ -113,6 +117,8 @@ TEST(GravityEstimator, LearnsAcrossPosesAndPredictsAnUnseenOne) {
     arm.place(random_pose(rng), payload);
     arm.ticks(200, 0.0, false);  // the observer settles, nothing learned
     arm.ticks(100, 1.0, false);
+    // An observation is learned learn_delay after it was made, once it persisted that long.
+    arm.ticks(static_cast<int>(settings.learn_delay / kDt) + 1, 0.0, false);
   }
   for (int trial = 0; trial < 5; ++trial) {
     const Eigen::VectorXd q = random_pose(rng);
@@ -180,6 +186,55 @@ TEST(GravityEstimator, ASlowReferenceGivesNoObservationWithALearnSpeed) {
   }
 }
 
+// learn_delay: a bump at the tool while the reference moves (the soak's pushes, a person's tap) is
+// never learned: the transient gate drops it, and without the gate the persistence test alone
+// does (only what persisted over the delay is learned). Without the delay the same bump is
+// learned as load. A load that stays is still learned, after the delay.
+TEST(GravityEstimator, AShortBumpWhileMovingIsNotLearnedALoadThatStaysIs) {
+  struct Case {
+    double delay, sigma;
+  };
+  for (const Case c : {Case{0.15, 3.0}, Case{0.15, 1e9}, Case{0.0, 3.0}}) {
+    GravityEstimatorSettings settings;
+    settings.learn_delay = c.delay;
+    settings.transient_sigma = c.sigma;
+    GravityEstimator estimator(panda(), settings);
+    RestingArm arm(estimator);
+    arm.place(panda().home(), robot::Payload{});
+    estimator.reset(arm.data, Eigen::VectorXd::Zero(7));
+    arm.ticks(300, 0.0);  // the window
+    const Eigen::VectorXd before = estimator.torque();
+    Eigen::MatrixXd J(6, 7);
+    robot::frame_jacobian(panda(), arm.data, panda().tool_frame(), J);
+    const Eigen::VectorXd tau0 = arm.tau;
+    // 30 N sideways, half-sine over 0.1 s, the reference moving at 1 rad/s (0.02 a tick).
+    const double weight = 0.02;
+    for (int k = 0; k < 100; ++k) {
+      const double force = 30.0 * std::sin(M_PI * k / 100.0);
+      arm.tau = tau0 - J.topRows<3>().transpose() * Eigen::Vector3d(0.0, force, 0.0);
+      arm.ticks(1, weight, false);
+    }
+    arm.tau = tau0;
+    arm.ticks(1500, weight, false);  // past the gate's hold (freeze_time)
+    const double change = (estimator.torque() - before).cwiseAbs().maxCoeff();
+    if (c.delay > 0.0) {
+      EXPECT_LT(change, 1e-9) << "delay " << c.delay << " sigma " << c.sigma;
+    } else {
+      EXPECT_GT(change, 0.5);  // the same bump, learned at once
+    }
+    if (c.delay == 0.0 || c.sigma > 1e6) continue;
+    // A payload that stays (the arm keeps moving): learned after the gate's hold and the delay.
+    const robot::Payload payload = test_payload();
+    arm.place(panda().home(), payload);
+    arm.ticks(8000, weight, false);
+    const Eigen::VectorXd truth = payload_gravity(panda().home(), payload);
+    EXPECT_GT(estimator.transients(), 0);
+    EXPECT_LT((estimator.torque() - truth).cwiseAbs().maxCoeff(),
+              0.1 * truth.cwiseAbs().maxCoeff() + settings.friction_torque)
+        << estimator.torque().transpose() << " vs " << truth.transpose();
+  }
+}
+
 TEST(GravityEstimator, TheCompensationIsBounded) {
   GravityEstimatorSettings settings;
   GravityEstimator estimator(panda(), settings);
@@ -205,6 +260,12 @@ TEST(GravityEstimator, BadSettingsAreRefused) {
   settings = {};
   settings.learn_speed = -0.1;
   EXPECT_FALSE(settings.valid());
+  settings = {};
+  settings.learn_delay = 1.5;  // beyond kMaxLearnDelay: the delay line would hold 1500 ticks
+  EXPECT_FALSE(settings.valid());
+  settings = {};
+  settings.transient_sigma = 0.0;
+  EXPECT_FALSE(settings.valid());
   ControllerSettings controller;
   controller.gravity_estimate.noise = -1.0;
   EXPECT_THROW(Controller(panda(), make_default_stack(panda(), {}), controller),
@@ -221,7 +282,9 @@ TEST(GravityEstimator, UpdateNeverAllocates) {
   Eigen::internal::set_is_malloc_allowed(false);
   arm.ticks(300, 0.0);         // the window (forgetting)
   arm.ticks(100, 1.0, false);  // motion learning
-  arm.ticks(100, 0.0, false);  // frozen
+  arm.ticks(200, 0.0, false);  // frozen (the delayed observations learned meanwhile)
+  arm.tau(1) += 20.0;          // a jump: the transient gate
+  arm.ticks(300, 1.0, false);
   Eigen::internal::set_is_malloc_allowed(true);
   const test_support::AllocationCounts used = test_support::allocation_counts() - before;
   EXPECT_EQ(used.cpp, 0);

@@ -59,9 +59,21 @@ struct GravityEstimatorSettings {
   /// |Δĝ_i| is clamped at limit_fraction τ_max,i (a wrong estimate can never command more).
   double limit_fraction = 0.5;
   /// Frozen during interaction and after contact: no learning in the free behaviour, nor for
-  /// freeze_time (s) after the supervisor's deviation exceeded freeze_level × its threshold.
+  /// freeze_time (s) after the supervisor's deviation exceeded freeze_level × its threshold, nor
+  /// for freeze_time after a transient (below).
   double freeze_level = 0.5;
   double freeze_time = 1.0;
+  /// s: outside the windows an observation is learned learn_delay after it was made, and only
+  /// the part of its innovation z − Y θ that persisted, with the same sign, over that delay (per
+  /// joint the smallest magnitude seen since): a push, a bump or a grasp shorter than learn_delay
+  /// is never learned. Besides, a transient drops the observations in the delay line and holds
+  /// the learning for freeze_time: the innovation changed over learn_delay by more than
+  /// transient_sigma standard deviations of what the configuration's change explains
+  /// (ΔY P ΔYᵀ, the observation noise) plus twice friction_torque (a reversal). 0: off (learned
+  /// at once, no gate). At most kMaxLearnDelay.
+  double learn_delay = 0.15;
+  static constexpr double kMaxLearnDelay = 1.0;  ///< s
+  double transient_sigma = 3.0;
   /// True when every field is finite and in range.
   bool valid() const;
 };
@@ -70,8 +82,9 @@ struct GravityEstimatorSettings {
 /// bounds) and the momentum observer. Sized at construction; update() never allocates.
 class GravityEstimator {
  public:
+  /// `dt` (s): the control period, which sizes the transient gate's delay line.
   explicit GravityEstimator(const robot::RobotModel& model,
-                            const GravityEstimatorSettings& settings = {});
+                            const GravityEstimatorSettings& settings = {}, double dt = 1e-3);
 
   /// θ = 0, P = the prior, the observer anchored at p = H q̇ (from the data's last update), and
   /// an identification window.
@@ -82,6 +95,9 @@ class GravityEstimator {
   /// Starts (or extends) an identification window of `duration` s (default identify_time).
   void identify(double duration = -1.0);
   bool identifying() const { return window_left_ > 0.0; }
+  /// Seconds since the last transient (infinite before the first one); transients() counts them.
+  double since_transient() const { return since_transient_; }
+  long transients() const { return transients_; }
 
   /// One tick at the data's last update (q, q̇): the observer with the torque applied over the
   /// last period, then θ from its observation with `weight` (0: no learning; a window overrides
@@ -110,7 +126,12 @@ class GravityEstimator {
   const GravityEstimatorSettings& settings() const { return settings_; }
 
  private:
-  void learn(const Eigen::VectorXd& z, double weight, double forget_fraction);
+  void learn(const Eigen::Ref<const Eigen::MatrixXd>& Y, const Eigen::Ref<const Eigen::VectorXd>& z,
+             double weight, double forget_fraction);
+  void clear_delay_line();
+  // True when the innovation changed over the delay line by more than its configuration explains.
+  bool transient(const Eigen::Ref<const Eigen::MatrixXd>& Y_old,
+                 const Eigen::Ref<const Eigen::VectorXd>& z_old);
 
   const robot::RobotModel& model_;
   GravityEstimatorSettings settings_;
@@ -130,6 +151,13 @@ class GravityEstimator {
   Eigen::MatrixXd H_prev_;
   bool anchored_ = false;
   double window_left_ = 0.0;
+  // The transient gate's delay line: Y, z and the weight of the last `delay_` ticks.
+  int delay_ = 0, head_ = 0, filled_ = 0;
+  Eigen::MatrixXd line_Y_, line_z_, line_nu_, dY_, dYP_;
+  Eigen::VectorXd line_w_, change_, nu_, persisted_;
+  double hold_left_ = 0.0;
+  double since_transient_ = 0.0;
+  long transients_ = 0;
 };
 
 }  // namespace ahqp::controller
