@@ -17,7 +17,8 @@ controller:
   box: {min: [0.2, -0.5, 0.05], max: [0.8, 0.5, 0.9]}
   # A slow reach, so that the person meets the tool part-way (the hand's first waypoint is where
   # the tool is at 0.6 s at this speed), and half the joint limits as margin (lift.yaml).
-  target: {max_linear_speed: 0.1}
+  # lead_time: the continuous lead bound (a person holds the tool during the reach; issue 12.6)
+  target: {max_linear_speed: 0.1, lead_time: 0.02}
   joint_limits_scale: 0.5
 
 target:

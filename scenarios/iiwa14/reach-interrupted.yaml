@@ -16,7 +16,8 @@ plant:
 
 controller:
   box: {min: [0.2, -0.5, 0.05], max: [0.9, 0.5, 0.9]}
-  target: {max_linear_speed: 0.1}
+  # lead_time: the continuous lead bound (a person holds the tool during the reach; issue 12.6)
+  target: {max_linear_speed: 0.1, lead_time: 0.02}
   joint_limits_scale: 0.5
 
 tool_point: flange

@@ -136,7 +136,8 @@ const std::vector<TaskType>& task_types() {
          return std::make_shared<tasks::ClikTask>(K_p, in.name);
        }},
       {"target",
-       {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"},
+       {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead",
+        "lead_time"},
        false,
        [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
          robot::RobotData data(in.model);
@@ -149,6 +150,7 @@ const std::vector<TaskType>& task_types() {
          s.max_angular_speed = in.number("max_angular_speed", s.max_angular_speed, 0.0);
          s.smoothing_time = in.number("smoothing_time", s.smoothing_time, 0.0);
          s.max_lead = in.number("max_lead", s.max_lead, 0.0);
+         s.lead_time = in.number("lead_time", s.lead_time, 0.0);
          return std::make_shared<tasks::TargetTask>(X, s, in.name);
        }},
       {"yield",
@@ -703,7 +705,8 @@ void detail::read_controller_section(
     c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0, kGainMax);
   if (const YAML::Node t = node["target"]) {
     r.check_keys(t, "controller.target",
-                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead"});
+                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead",
+                  "lead_time"});
     if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0, kGainMax);
     if (t["max_linear_speed"]) {
       c.target.max_linear_speed =
@@ -719,6 +722,8 @@ void detail::read_controller_section(
     }
     if (t["max_lead"])
       c.target.max_lead = r.number(t["max_lead"], "controller.target.max_lead", 0.0);
+    if (t["lead_time"])
+      c.target.lead_time = r.number(t["lead_time"], "controller.target.lead_time", 0.0);
   }
   if (node["posture_gain"])
     c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0, kGainMax);

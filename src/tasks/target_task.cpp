@@ -2,6 +2,7 @@
 #include <ahqp/tasks/target_task.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace ahqp::tasks {
 TargetTask::TargetTask(const Eigen::Isometry3d& X_Wt, const TargetTaskSettings& settings,
@@ -42,10 +43,33 @@ void TargetTask::write(const TickContext& context, TaskRows& rows) const {
   velocity.tail<3>() = cap_norm(settings_.K_t * e.tail<3>(), settings_.max_angular_speed);
   const Eigen::Vector3d lead = context.X_Wd_prev.translation() - context.X_Wa.translation();
   const double distance = lead.norm();
-  if (distance > settings_.max_lead) {
+  if (settings_.lead_time <= 0.0) {
+    // The on/off bound: beyond max_lead the component along the lead is removed.
+    if (distance > settings_.max_lead) {
+      const Eigen::Vector3d away = lead / distance;
+      const double along = velocity.head<3>().dot(away);
+      if (along > 0.0) velocity.head<3>() -= along * away;
+    }
+  } else if (std::isfinite(settings_.max_lead) && distance > 0.0) {
+    // d/dt ½‖lead‖² ≤ (max_lead² − ‖lead‖²) / (2 lead_time): beyond the tool's own speed along
+    // it the lead may grow at (max_lead² − d²) / (2 lead_time d), ≈ (max_lead − d) / lead_time
+    // near max_lead, unbounded as d → 0 (so the direction's flip at d = 0 changes nothing) and 0
+    // beyond max_lead. Continuous in the lead: an on/off removal of the component at max_lead
+    // made ẋ_d chatter on the jerk limit while a person held the tool (issue 12.6).
     const Eigen::Vector3d away = lead / distance;
+    double tool_along = 0.0;  // J_v q̇ · away, written out: no temporary
+    if (context.J.rows() >= 3 && context.J.cols() == context.dq.size()) {
+      for (Eigen::Index j = 0; j < context.dq.size(); ++j) {
+        tool_along +=
+            (context.J(0, j) * away.x() + context.J(1, j) * away.y() + context.J(2, j) * away.z()) *
+            context.dq(j);
+      }
+    }
+    const double margin = (settings_.max_lead - distance) * (settings_.max_lead + distance);
+    const double allowed =
+        std::max(0.0, tool_along + margin / (2.0 * settings_.lead_time * distance));
     const double along = velocity.head<3>().dot(away);
-    if (along > 0.0) velocity.head<3>() -= along * away;
+    if (along > allowed) velocity.head<3>() -= (along - allowed) * away;
   }
   rows.A.setZero();
   for (int r = 0; r < m; ++r) {

@@ -62,14 +62,9 @@ if(TARGET ahqp_cli)
 
   # Issue 13: the KUKA LBR iiwa 14's scenarios (scenarios/iiwa14/) meet the Panda's thresholds.
   foreach(name lift disturbance reach-box reach-interrupted)
-    # Issue 12.6's switch figures are not met on the iiwa's reach-interrupted yet (check_thresholds).
-    set(_iiwa_extra "")
-    if(name STREQUAL "reach-interrupted")
-      set(_iiwa_extra -DSKIP_SWITCH_JUMP=ON)
-    endif()
     ahqp_scenario_script_test(scenario_iiwa14_${name} check_thresholds.cmake
                               ${AHQP_SOURCE_DIR}/scenarios/iiwa14/${name}.yaml iiwa14_${name}
-                              -DNAME=${name} ${_iiwa_extra})
+                              -DNAME=${name})
     set_tests_properties(scenario_iiwa14_${name} PROPERTIES LABELS scenario TIMEOUT 600)
   endforeach()
   # and with its link masses off by ±20 % (alternating); no friction: the folder has no model.

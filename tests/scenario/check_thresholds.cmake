@@ -92,9 +92,7 @@ endif()
 # a tick and q̇_d's second difference sits on the jerk limit, q⃛_max Δt² = 5e-3 rad/s): at most
 # 1 mm/s and half the smallest joint's jerk step (3750 rad/s³ · Δt² / 2). Not with measurement
 # noise, whose own tick-to-tick change is of that size.
-# SKIP_SWITCH_JUMP: not met yet on the iiwa 14 (reach-interrupted: 1.1 mm/s and 3.7e-3 rad/s against
-# its own jerk step of 2.1e-3; issue 12.6 is open for it).
-if(NOT DEFINED NOISE_Q AND NOT SKIP_SWITCH_JUMP)
+if(NOT DEFINED NOISE_Q)
   expect(switch_xdot_d_jump_mps LE 0.001)
   expect(switch_dq_d_jump_radps LE 0.001875)
 endif()

@@ -55,7 +55,7 @@ controller:
   box: {min: [0.1, -0.4, 0.0], max: [0.9, 0.4, 1.0]}
   supervisor: {threshold: 0.01, release: 0.004, dwell_on: 0.25, offset_time: 0.7, rest_rate: 0.003,
                offset_limit: 0.02}
-  target: {max_lead: 0.004}
+  target: {max_lead: 0.004, lead_time: 0.03}
 target: {position: [0.5, 0.1, 0.3], orientation: [0, 1, 0, 0]}
 human:
   grasp_time: 1.0
@@ -83,6 +83,7 @@ outputs:
   EXPECT_DOUBLE_EQ(s.controller.supervisor.rest_rate, 0.003);
   EXPECT_DOUBLE_EQ(s.controller.supervisor.offset_limit, 0.02);
   EXPECT_DOUBLE_EQ(s.controller.target.max_lead, 0.004);
+  EXPECT_DOUBLE_EQ(s.controller.target.lead_time, 0.03);
   ASSERT_TRUE(s.initial_target.has_value());
   EXPECT_DOUBLE_EQ(s.initial_target->position.y(), 0.1);
   ASSERT_TRUE(s.initial_target->orientation.has_value());

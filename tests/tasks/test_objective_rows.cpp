@@ -292,17 +292,30 @@ TEST(YieldTask, TheAdmittanceVelocityStaysWithinItsAccelerationOfTheLastCommand)
   EXPECT_GT(limited, 0);  // the random commands are far from the law: the limit is exercised
 }
 
-TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {
-  std::mt19937 rng(20);
-  const robot::JointLimits limits = testing::panda_limits();
-  const VariableLayout layout{Layout::kAugmented, 7, 6};
-  TickContext context = random_context(rng, layout, limits);
-  context.X_Wa = Eigen::Isometry3d::Identity();
-  context.X_Wd_prev = Eigen::Isometry3d::Identity();
+// The tool and x_d at the origin, the tool at rest (a person or a wall holds it), and the lead
+// bound's settings of the tests below: max_lead 1 mm, the continuous bound (lead_time 20 ms).
+struct LeadCase {
+  VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context;
   TargetTaskSettings settings;
-  settings.smoothing_time = 0.0;
-  settings.max_linear_speed = kInf;
-  settings.max_lead = 0.001;
+  explicit LeadCase(unsigned seed, double max_speed) {
+    std::mt19937 rng(seed);
+    context = random_context(rng, layout, testing::panda_limits());
+    context.X_Wa = Eigen::Isometry3d::Identity();
+    context.X_Wd_prev = Eigen::Isometry3d::Identity();
+    context.dq.setZero();
+    settings.smoothing_time = 0.0;
+    settings.max_linear_speed = max_speed;
+    settings.max_lead = 0.001;
+    settings.lead_time = 0.02;
+  }
+};
+
+TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {
+  LeadCase c(20, kInf);
+  const VariableLayout& layout = c.layout;
+  TickContext& context = c.context;
+  TargetTaskSettings& settings = c.settings;
   const auto requested = [&](const Eigen::Vector3d& target) {
     Eigen::Isometry3d X_t = Eigen::Isometry3d::Identity();
     X_t.translation() = target;
@@ -311,21 +324,82 @@ TEST(TargetTask, LeadOfTheReferenceOverTheToolIsNotIncreasedBeyondMaxLead) {
     rows.write(task, context);
     return Eigen::Vector3d(rows.b.head(3) / context.dt);
   };
-  // Within the bound: the rows are (12) unchanged, K_t (x_t − x_d).
-  context.X_Wd_prev.translation() << 0.0005, 0.0, 0.0;
-  const Eigen::Vector3d target(0.1, 0.05, 0.0);
-  EXPECT_LT((requested(target) - settings.K_t * (target - Eigen::Vector3d(0.0005, 0, 0))).norm(),
+  // Well within the bound: the rows are (12) unchanged, K_t (x_t − x_d).
+  context.X_Wd_prev.translation() << 0.0001, 0.0, 0.0;
+  const Eigen::Vector3d slow(0.005, 0.002, 0.0);  // K_t · 5 mm = 20 mm/s, the bound 250 mm/s
+  EXPECT_LT((requested(slow) - settings.K_t * (slow - Eigen::Vector3d(0.0001, 0, 0))).norm(),
             1e-12);
+  // Approaching the bound: the component along the lead d is at most
+  // (max_lead² − d²) / (2 lead_time d).
+  const auto margin = [&](double d) {
+    return (settings.max_lead * settings.max_lead - d * d) / (2.0 * settings.lead_time * d);
+  };
+  const Eigen::Vector3d target(0.1, 0.05, 0.0);
+  context.X_Wd_prev.translation() << 0.0005, 0.0, 0.0;
+  Eigen::Vector3d v = requested(target);
+  EXPECT_NEAR(v.x(), margin(0.0005), 1e-12);
+  EXPECT_NEAR(v.y(), settings.K_t * 0.05, 1e-12);
   // x_d 2 mm ahead of the tool along x, target further along x and to the side: the component
   // along the lead is removed, the side component is kept.
   context.X_Wd_prev.translation() << 0.002, 0.0, 0.0;
-  const Eigen::Vector3d v = requested(target);
+  v = requested(target);
   const Eigen::Vector3d unbounded = settings.K_t * (target - Eigen::Vector3d(0.002, 0, 0));
   EXPECT_NEAR(v.x(), 0.0, 1e-12);
   EXPECT_NEAR(v.y(), unbounded.y(), 1e-12);
   // A target back towards the tool: the motion reduces the lead and is kept as it is.
   const Eigen::Vector3d back(-0.1, 0.0, 0.0);
   EXPECT_LT((requested(back) - settings.K_t * (back - Eigen::Vector3d(0.002, 0, 0))).norm(), 1e-12);
+  // The on/off bound (lead_time 0): within max_lead nothing is removed, beyond it the whole
+  // component along the lead.
+  settings.lead_time = 0.0;
+  context.X_Wd_prev.translation() << 0.0009, 0.0, 0.0;
+  EXPECT_NEAR(requested(target).x(), settings.K_t * (0.1 - 0.0009), 1e-12);
+  context.X_Wd_prev.translation() << 0.002, 0.0, 0.0;
+  EXPECT_NEAR(requested(target).x(), 0.0, 1e-12);
+  settings.lead_time = 0.02;
+  // A tool moving along the lead at 0.3 m/s: x_d may follow it at that speed plus the margin.
+  context.dq =
+      context.J.topRows(3).completeOrthogonalDecomposition().solve(Eigen::Vector3d(0.3, 0.0, 0.0));
+  context.X_Wd_prev.translation() << 0.0005, 0.0, 0.0;
+  v = requested(target);
+  EXPECT_NEAR(v.x(), 0.3 + margin(0.0005), 1e-9);
+}
+
+// Issue 12.6: with a lead_time the requested ẋ_d is continuous in the lead. The on/off removal of
+// the component at max_lead (lead_time 0) makes it jump by the whole reach speed between two ticks
+// whose leads differ by a micrometre, and ẋ_d chattered on the jerk limit while a person held the
+// tool.
+TEST(TargetTask, RequestedVelocityIsContinuousInTheLead) {
+  LeadCase c(21, 0.5);
+  const VariableLayout& layout = c.layout;
+  TickContext& context = c.context;
+  const TargetTaskSettings& settings = c.settings;
+  Eigen::Isometry3d X_t = Eigen::Isometry3d::Identity();
+  X_t.translation() << 0.3, 0.0, 0.0;
+  const TargetTask task(X_t, settings);
+  RowBuffers rows(task, layout);
+  // The largest change of the requested speed between leads a step h apart, over [0, 2 max_lead].
+  const auto largest_step = [&](double h) {
+    double previous = -1.0, largest = 0.0;
+    for (int k = 0; k * h <= 2.0 * settings.max_lead; ++k) {
+      context.X_Wd_prev.translation() << k * h, 0.0, 0.0;
+      rows.write(task, context);
+      const double v = rows.b(0) / context.dt;
+      if (previous >= 0.0) largest = std::max(largest, std::abs(v - previous));
+      previous = v;
+    }
+    return largest;
+  };
+  // Lipschitz: ten times finer steps, ten times smaller changes (the on/off bound: 0.5 m/s for
+  // any step across max_lead). The steepest part, where the bound meets the 0.5 m/s cap at
+  // d ≈ 50 µm, changes by 10⁴ (m/s)/m.
+  const double coarse = largest_step(1e-6), fine = largest_step(1e-7);
+  EXPECT_LE(coarse, 0.011);
+  EXPECT_LE(fine, 0.0011);
+  context.X_Wd_prev.translation() << 0.0015, 0.0, 0.0;
+  rows.write(task, context);
+  const double previous = rows.b(0) / context.dt;
+  EXPECT_NEAR(previous, 0.0, 1e-12);  // beyond max_lead nothing is added along the lead
 }
 
 TEST(RegularisationTask, RowsAreEquationElevenOnTheSelectedPart) {

@@ -14,12 +14,19 @@ struct TargetTaskSettings {
   /// Time constant (s) of the first-order filter through which a changed target reaches the rows,
   /// so that set_target() never makes the requested ẋ_d jump; 0 applies a new target at once.
   double smoothing_time = 0.2;
-  /// m: largest lead of x_d over the tool x_a (linear part) that the task still increases; beyond
-  /// it the component of the requested ẋ_d that would increase ‖x_d − x_a‖ is removed (the rest,
-  /// and any motion back towards x_a, is kept). Blocked by a contact or a person, x_d then stops
-  /// within max_lead of the tool instead of running on to the target, so the CLIK (10) does not
-  /// wind q_d up at K_p ‖x_d − x_a‖ while the supervisor's dwell and fade pass. inf: no bound.
+  /// m: largest lead of x_d over the tool x_a (linear part) that the task still increases.
+  /// Blocked by a contact or a person, x_d then stops within max_lead of the tool instead of
+  /// running on to the target, so the CLIK (10) does not wind q_d up at K_p ‖x_d − x_a‖ while the
+  /// supervisor's dwell and fade pass. inf: no bound. How, see lead_time.
   double max_lead = std::numeric_limits<double>::infinity();
+  /// s. 0 (default): beyond max_lead the component of the requested ẋ_d that would increase
+  /// ‖x_d − x_a‖ is removed (the rest, and any motion back towards x_a, is kept) — on/off, so ẋ_d
+  /// chatters on the jerk limit while the bound is met (a person holding the tool during a reach,
+  /// issue 12.6). > 0: a bound continuous in the lead: with d = ‖x_d − x_a‖ and u its direction,
+  /// u·ẋ_d is kept at most at u·ẋ_a + (max_lead² − d²) / (2 lead_time d) (and at least 0;
+  /// ≈ (max_lead − d) / lead_time near max_lead), so the lead approaches max_lead with this time
+  /// constant and is never increased beyond it. docs/controller.md, "Bounded lead of x_d".
+  double lead_time = 0.0;
 };
 
 /// Augmented layout only (0 rows in the classical one):
