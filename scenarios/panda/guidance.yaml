@@ -25,7 +25,7 @@ controller:
 
 human:
   model: easing
-  max_lag: 0.05
+  max_push: 25.0  # N: the person waits rather than push harder (25 N = 500 N/m x 0.05 m)
   relax_time: 0.5
   grasp_time: 0.5
   release_time: 7.5

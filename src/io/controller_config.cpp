@@ -136,8 +136,8 @@ const std::vector<TaskType>& task_types() {
          return std::make_shared<tasks::ClikTask>(K_p, in.name);
        }},
       {"target",
-       {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead",
-        "lead_time"},
+       {"position", "K_t", "max_linear_speed", "max_angular_speed", "smoothing_time",
+        "smoothing_stages", "max_lead", "lead_time"},
        false,
        [](const TaskInput& in) -> std::shared_ptr<tasks::Task> {
          robot::RobotData data(in.model);
@@ -151,6 +151,10 @@ const std::vector<TaskType>& task_types() {
          s.smoothing_time = in.number("smoothing_time", s.smoothing_time, 0.0);
          s.max_lead = in.number("max_lead", s.max_lead, 0.0);
          s.lead_time = in.number("lead_time", s.lead_time, 0.0);
+         const double stages = in.number("smoothing_stages", s.smoothing_stages, 1.0, 2.0);
+         if (stages != 1.0 && stages != 2.0)
+           in.r.fail(in.node["smoothing_stages"], in.at("smoothing_stages"), "must be 1 or 2");
+         s.smoothing_stages = static_cast<int>(stages);
          return std::make_shared<tasks::TargetTask>(X, s, in.name);
        }},
       {"yield",
@@ -705,8 +709,8 @@ void detail::read_controller_section(
     c.clik_gain = r.number(node["clik_gain"], "controller.clik_gain", 0.0, kGainMax);
   if (const YAML::Node t = node["target"]) {
     r.check_keys(t, "controller.target",
-                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time", "max_lead",
-                  "lead_time"});
+                 {"K_t", "max_linear_speed", "max_angular_speed", "smoothing_time",
+                  "smoothing_stages", "max_lead", "lead_time"});
     if (t["K_t"]) c.target.K_t = r.number(t["K_t"], "controller.target.K_t", 0.0, kGainMax);
     if (t["max_linear_speed"]) {
       c.target.max_linear_speed =
@@ -724,6 +728,14 @@ void detail::read_controller_section(
       c.target.max_lead = r.number(t["max_lead"], "controller.target.max_lead", 0.0);
     if (t["lead_time"])
       c.target.lead_time = r.number(t["lead_time"], "controller.target.lead_time", 0.0);
+    if (t["smoothing_stages"]) {
+      const double stages =
+          r.number(t["smoothing_stages"], "controller.target.smoothing_stages", 1.0, 2.0);
+      if (stages != 1.0 && stages != 2.0) {
+        r.fail(t["smoothing_stages"], "controller.target.smoothing_stages", "must be 1 or 2");
+      }
+      c.target.smoothing_stages = static_cast<int>(stages);
+    }
   }
   if (node["posture_gain"])
     c.posture_gain = r.number(node["posture_gain"], "controller.posture_gain", 0.0, kGainMax);

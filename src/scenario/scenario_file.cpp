@@ -231,7 +231,7 @@ void read_controller(const Reader& r, const YAML::Node& node, Scenario& s) {
 void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {
   r.expect_map(node, "human",
                {"grasp_time", "release_time", "stiffness", "damping", "force_limit", "relative",
-                "interpolation", "waypoints", "model", "max_lag", "relax_time"});
+                "interpolation", "waypoints", "model", "max_lag", "max_push", "relax_time"});
   sim::HumanHandSettings h;
   if (!node["grasp_time"]) r.fail(node, "human", "needs 'grasp_time'");
   h.grasp_time = r.number(node["grasp_time"], "human.grasp_time", 0.0);
@@ -252,10 +252,13 @@ void read_human(const Reader& r, const YAML::Node& node, Scenario& s) {
         {{"spring", sim::HandModel::kSpring}, {"easing", sim::HandModel::kEasing}});
   }
   if (node["max_lag"]) h.max_lag = r.number_above(node["max_lag"], "human.max_lag", 0.0);
+  if (node["max_push"]) h.max_push = r.number_above(node["max_push"], "human.max_push", 0.0);
+  if (node["max_push"] && node["max_lag"])
+    r.fail(node["max_push"], "human.max_push", "give max_lag or max_push, not both");
   if (node["relax_time"])
     h.relax_time = r.number_above(node["relax_time"], "human.relax_time", 0.0);
   if (h.model != sim::HandModel::kEasing) {
-    for (const char* key : {"max_lag", "relax_time"}) {
+    for (const char* key : {"max_lag", "max_push", "relax_time"}) {
       if (node[key]) {
         r.fail(node[key], std::string("human.") + key, "applies to 'model: easing' only");
       }

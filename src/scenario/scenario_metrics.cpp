@@ -95,20 +95,28 @@ void interaction_metrics(const Scenario& scenario, const RunResult& run, Json& m
   // a switch and the two after it: the change of the reference velocity beyond the change of the
   // tick before (its second difference), so that a motion accelerating through a switch is not
   // counted and a step is.
+  // The same at the tick a target event was applied and the two after it (target_*).
   double xdot_jump = 0.0, dq_jump = 0.0;
-  for (const controller::SwitchEvent& e : run.switches) {
+  const auto jumps_at = [&](double t, double& xdot, double& dq) {
     for (std::size_t k = 2; k < samples.size(); ++k) {
-      if (samples[k].t < e.t - 1e-9 || samples[k].t > e.t + 2.5e-3) continue;
+      if (samples[k].t < t - 1e-9 || samples[k].t > t + 2.5e-3) continue;
       const auto& a = samples[k];
       const auto& b = samples[k - 1];
       const auto& c = samples[k - 2];
-      xdot_jump = std::max(
-          xdot_jump, (a.xdot_d.head<3>() - 2.0 * b.xdot_d.head<3>() + c.xdot_d.head<3>()).norm());
-      dq_jump = std::max(dq_jump, (a.dq_d - 2.0 * b.dq_d + c.dq_d).cwiseAbs().maxCoeff());
+      xdot = std::max(xdot,
+                      (a.xdot_d.head<3>() - 2.0 * b.xdot_d.head<3>() + c.xdot_d.head<3>()).norm());
+      dq = std::max(dq, (a.dq_d - 2.0 * b.dq_d + c.dq_d).cwiseAbs().maxCoeff());
     }
-  }
+  };
+  for (const controller::SwitchEvent& e : run.switches) jumps_at(e.t, xdot_jump, dq_jump);
   m["switch_xdot_d_jump_mps"] = xdot_jump;
   m["switch_dq_d_jump_radps"] = dq_jump;
+  double target_xdot_jump = 0.0, target_dq_jump = 0.0;
+  for (const RunResult::AppliedEvent& e : run.target_events) {
+    if (e.t_applied >= 0.0) jumps_at(e.t_applied, target_xdot_jump, target_dq_jump);
+  }
+  m["target_xdot_d_jump_mps"] = target_xdot_jump;
+  m["target_dq_d_jump_radps"] = target_dq_jump;
 }
 
 // Issue 12.3/12.4 (model errors absorbed, slow pulls): whether the arm stayed put before anyone

@@ -37,6 +37,10 @@ std::string HumanHandSettings::validate() const {
     out << "HumanHandSettings.force_limit: " << force_limit << ", expected >= 0 N";
   } else if (!(max_lag > 0.0) || !std::isfinite(max_lag)) {
     out << "HumanHandSettings.max_lag: " << max_lag << ", expected a finite lag > 0 m";
+  } else if (!(max_push >= 0.0) || !std::isfinite(max_push)) {
+    out << "HumanHandSettings.max_push: " << max_push << ", expected a finite force >= 0 N";
+  } else if (max_push > 0.0 && !(stiffness > 0.0)) {
+    out << "HumanHandSettings.max_push: " << max_push << " needs a stiffness > 0 N/m";
   } else if (!(relax_time > 0.0)) {
     out << "HumanHandSettings.relax_time: " << relax_time
         << ", expected a time constant > 0 s (inf: no relaxation)";
@@ -111,7 +115,9 @@ void HumanHand::advance_easing(double t, const Eigen::Vector3d& p) {
   // The person advances along the path as fast as the tool keeps up: at a lag of max_lag they
   // wait for the robot, with the tool on the set point they go at the path's own pace.
   const Eigen::Vector3d lag = hand_position(t) - p;
-  const double rate = std::clamp(1.0 - lag.norm() / settings_.max_lag, 0.0, 1.0);
+  const double max_lag =
+      settings_.max_push > 0.0 ? settings_.max_push / settings_.stiffness : settings_.max_lag;
+  const double rate = std::clamp(1.0 - lag.norm() / max_lag, 0.0, 1.0);
   Eigen::Vector3d path_p, path_v;
   if (path_time_ < end) {
     path_time_ = std::min(end, path_time_ + rate * dt);

@@ -7,7 +7,11 @@
 namespace ahqp::tasks {
 TargetTask::TargetTask(const Eigen::Isometry3d& X_Wt, const TargetTaskSettings& settings,
                        std::string name)
-    : Task(std::move(name)), X_Wt_(X_Wt), X_Wt_filtered_(X_Wt), settings_(settings) {}
+    : Task(std::move(name)),
+      X_Wt_(X_Wt),
+      X_Wt_filtered_(X_Wt),
+      X_Wt_stage_(X_Wt),
+      settings_(settings) {}
 
 RowCounts TargetTask::row_counts(const VariableLayout& layout) const {
   return {layout.augmented() ? layout.m : 0, 0, 0};
@@ -20,16 +24,27 @@ void TargetTask::set_target(const Eigen::Isometry3d& X_Wt) {
 void TargetTask::reset_target(const Eigen::Isometry3d& X_Wt) {
   X_Wt_ = X_Wt;
   X_Wt_filtered_ = X_Wt;
+  X_Wt_stage_ = X_Wt;
 }
 
 void TargetTask::advance(const TickContext& context) {
   if (settings_.smoothing_time <= 0.0) {
-    X_Wt_filtered_ = X_Wt_;
+    X_Wt_filtered_ = X_Wt_stage_ = X_Wt_;
+    return;
+  }
+  if (settings_.smoothing_stages >= 2) {
+    // Two first-order stages of half the time constant: critically damped, the output's
+    // velocity continuous at a target change.
+    const double fraction = std::min(1.0, 2.0 * context.dt / settings_.smoothing_time);
+    X_Wt_stage_ = integrate_pose(X_Wt_stage_, pose_error(X_Wt_, X_Wt_stage_), fraction);
+    X_Wt_filtered_ =
+        integrate_pose(X_Wt_filtered_, pose_error(X_Wt_stage_, X_Wt_filtered_), fraction);
     return;
   }
   // First-order filter on SE(3): move a fraction of the remaining error each tick.
   const double fraction = std::min(1.0, context.dt / settings_.smoothing_time);
   X_Wt_filtered_ = integrate_pose(X_Wt_filtered_, pose_error(X_Wt_, X_Wt_filtered_), fraction);
+  X_Wt_stage_ = X_Wt_filtered_;
 }
 
 void TargetTask::write(const TickContext& context, TaskRows& rows) const {

@@ -232,5 +232,80 @@ TEST(CartesianStiffness, BadInputIsRefused) {
                std::invalid_argument);
 }
 
+// Issue 12.8 over stiffnesses and poses the other tests do not use: random diagonal and rotated
+// K_x inside the configuration's range (10–3000 N/m, 1–300 N·m/rad, position only too) at random
+// poses inside the joint ranges, and along motions of three of them. Whatever K_x: the gains stay
+// inside the bounds, each reported residual is the realised J⁺ᵀ K_qp J⁺'s, an `ok` fit is within
+// the threshold and a refused one's message names the residual.
+TEST(CartesianStiffness, AnyStiffnessAnyPoseInsideTheBoundsOrRefusedByItsResidual) {
+  std::mt19937 rng(128);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const robot::RobotModel& model = testing::panda();
+  const robot::JointLimits& limits = model.limits();
+  const auto random_q = [&] {
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i)
+      q(i) = limits.q_min(i) + (0.15 + 0.7 * unit(rng)) * (limits.q_max(i) - limits.q_min(i));
+    return q;
+  };
+  const auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, unit(rng)); };
+  int accepted = 0, refused = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int r = trial % 3 == 0 ? 3 : 6;
+    Eigen::VectorXd k(r);
+    for (int i = 0; i < r; ++i) k(i) = i < 3 ? log_uniform(10, 3000) : log_uniform(1, 300);
+    // A rotated stiffness (the same rotation on the linear and angular blocks).
+    const Eigen::Matrix3d R = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    Eigen::MatrixXd K_x = Eigen::MatrixXd::Zero(r, r);
+    K_x.topLeftCorner(3, 3) = R * k.head(3).asDiagonal() * R.transpose();
+    if (r == 6) K_x.bottomRightCorner(3, 3) = R * k.tail(3).asDiagonal() * R.transpose();
+    std::vector<Eigen::MatrixXd> jacobians;
+    const int poses = trial % 2 == 0 ? 1 : 3;
+    for (int p = 0; p < poses; ++p) jacobians.push_back(panda_jacobian(random_q()).topRows(r));
+    JointStiffnessFitSettings settings;
+    settings.K_default = model.description().stiffness;
+    const JointStiffnessFit fit = fit_joint_stiffness(jacobians, K_x, settings);
+    ASSERT_EQ(fit.K_qp.size(), 7);
+    ASSERT_EQ(static_cast<int>(fit.pose_relative_residual.size()), poses);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_GT(fit.K_qp(i), 0.0) << "trial " << trial << " joint " << i + 1;
+      EXPECT_LE(fit.K_qp(i), kFitJointStiffnessMax) << "trial " << trial << " joint " << i + 1;
+    }
+    double worst = 0.0;
+    for (int p = 0; p < poses; ++p) {
+      const Eigen::MatrixXd& J = jacobians[static_cast<std::size_t>(p)];
+      const double mismatch = relative_mismatch(realised_stiffness(J, fit.K_qp), K_x);
+      EXPECT_NEAR(mismatch, fit.pose_relative_residual[static_cast<std::size_t>(p)],
+                  1e-7 * (1.0 + mismatch))
+          << "trial " << trial << " pose " << p;
+      worst = std::max(worst, mismatch);
+    }
+    EXPECT_NEAR(worst, fit.relative_residual, 1e-7 * (1.0 + worst)) << "trial " << trial;
+    EXPECT_EQ(fit.ok, fit.relative_residual <= settings.max_relative_residual) << "trial " << trial;
+    if (fit.ok) {
+      ++accepted;
+    } else {
+      ++refused;
+      EXPECT_NE(fit.message.find("relative residual"), std::string::npos) << fit.message;
+    }
+  }
+  // Random diagonal K_x are almost never realisable by a diagonal K_qp (60 of 60 refused); one
+  // built from a joint stiffness inside the bounds at a random pose is, and is fitted exactly.
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd K(7);
+    for (int i = 0; i < 7; ++i) K(i) = log_uniform(100, 3000);
+    const Eigen::MatrixXd J = panda_jacobian(random_q());
+    const Eigen::MatrixXd K_x = realised_stiffness(J, K);
+    JointStiffnessFitSettings settings;
+    settings.K_default = model.description().stiffness;
+    const JointStiffnessFit fit = fit_joint_stiffness(J, K_x, settings);
+    EXPECT_TRUE(fit.ok) << "trial " << trial << ": " << fit.message;
+    EXPECT_LT(fit.relative_residual, 1e-6) << "trial " << trial;
+    EXPECT_LT(relative_mismatch(realised_stiffness(J, fit.K_qp), K_x), 1e-6) << "trial " << trial;
+  }
+  EXPECT_GT(refused, 0);
+  std::printf("random K_x: accepted %d, refused %d\n", accepted, refused);
+}
+
 }  // namespace
 }  // namespace ahqp::controller

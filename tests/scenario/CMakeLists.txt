@@ -107,7 +107,16 @@ if(TARGET ahqp_cli)
   ahqp_scenario_script_test(scenario_guidance_panda check_thresholds.cmake
                             ${AHQP_SOURCE_DIR}/scenarios/panda/guidance.yaml guidance_panda
                             -DNAME=guidance)
-  set_tests_properties(scenario_guidance_panda
+  # Issue 12.7: the same person with a softer and a stiffer arm (max_push: the force they wait at
+  # does not follow the stiffness; with max_lag 0.05 m a 250 N/m arm waited at 12.5 N and the
+  # robot never yielded, a 1000 N/m one pushed 47.6 N).
+  foreach(k 250 1000)
+    ahqp_scenario_script_test(scenario_guidance_panda_hand${k} check_thresholds.cmake
+                              ${AHQP_SOURCE_DIR}/scenarios/panda/guidance.yaml guidance_panda_${k}
+                              -DNAME=guidance -DHAND_STIFFNESS=${k}.0)
+  endforeach()
+  set_tests_properties(scenario_guidance_panda scenario_guidance_panda_hand250
+                       scenario_guidance_panda_hand1000
                        PROPERTIES LABELS scenario TIMEOUT 600)
 endif()
 

@@ -95,6 +95,10 @@ endif()
 if(NOT DEFINED NOISE_Q)
   expect(switch_xdot_d_jump_mps LE 0.001)
   expect(switch_dq_d_jump_radps LE 0.001875)
+  # and at every target change (box-filling with the first-order target filter: 2.3 mm/s and
+  # q̇_d on the jerk limit; the scenarios' default is now the two-stage filter).
+  expect(target_xdot_d_jump_mps LE 0.001)
+  expect(target_dq_d_jump_radps LE 0.001875)
 endif()
 # Issue 11.2: noise must not walk the null space while the pose is held.
 if(DEFINED NOISE_Q OR NAME STREQUAL "hold")

@@ -104,6 +104,14 @@ TEST(HumanHand, InvalidSettingsNameTheField) {
 // Issue 12.7: the easing-off person waits for a robot that does not follow (the force stays near
 // k · max_lag instead of growing along the path), walks the path at its own pace with a tool that
 // follows, and lets the force decay after the path.
+// The largest force of the hand on a tool held still at p from t = 0.5 s for 2.4 s.
+double peak_force_on_a_held_tool(HumanHand& hand, const Eigen::Vector3d& p) {
+  double peak = 0.0;
+  for (int k = 0; k <= 2400; ++k)
+    peak = std::max(peak, hand.force(0.5 + 1e-3 * k, p, Eigen::Vector3d::Zero()).norm());
+  return peak;
+}
+
 TEST(HumanHand, EasingHandWaitsForARobotThatDoesNotFollow) {
   HumanHandSettings s = pull_up_settings();
   s.model = HandModel::kEasing;
@@ -112,11 +120,7 @@ TEST(HumanHand, EasingHandWaitsForARobotThatDoesNotFollow) {
   s.waypoints = {{1.0, Eigen::Vector3d::Zero()}, {2.0, Eigen::Vector3d(0, 0, 0.2)}};
   HumanHand stuck(s);
   const Eigen::Vector3d p0(0.4, 0.0, 0.3);
-  double peak = 0.0;
-  for (int k = 0; k <= 2400; ++k) {
-    const double t = 0.5 + 1e-3 * k;
-    peak = std::max(peak, stuck.force(t, p0, Eigen::Vector3d::Zero()).norm());
-  }
+  const double peak = peak_force_on_a_held_tool(stuck, p0);
   // The spring hand would pull 400 N/m · 0.2 m = 80 N; this one stops at the lag it accepts.
   EXPECT_LE(peak, 400.0 * 0.02 + 1e-6);
   EXPECT_GT(peak, 0.5 * 400.0 * 0.02);
@@ -146,6 +150,27 @@ TEST(HumanHand, EasingHandWaitsForARobotThatDoesNotFollow) {
   for (int k = 1; k <= 200; ++k)
     f = relaxing.force(2.1001 + 1e-3 * k, short_of, Eigen::Vector3d::Zero()).norm();
   EXPECT_NEAR(f / f0, std::exp(-1.0), 0.02);
+}
+
+// Issue 12.7: with max_push the person waits at the same force whatever their arm's stiffness
+// (with max_lag alone a 250 N/m arm waited at 5 N and a 2000 N/m one pushed 40 N).
+TEST(HumanHand, EasingHandWithMaxPushWaitsAtThatForceForAnyStiffness) {
+  for (double k : {250.0, 500.0, 2000.0}) {
+    HumanHandSettings s = pull_up_settings();
+    s.model = HandModel::kEasing;
+    s.stiffness = k;
+    s.damping = 0.0;
+    s.max_push = 10.0;
+    s.waypoints = {{1.0, Eigen::Vector3d::Zero()}, {2.0, Eigen::Vector3d(0, 0, 0.2)}};
+    HumanHand stuck(s);
+    const double peak = peak_force_on_a_held_tool(stuck, Eigen::Vector3d(0.4, 0.0, 0.3));
+    EXPECT_LE(peak, 10.0 + 1e-6) << k << " N/m";
+    EXPECT_GT(peak, 9.0) << k << " N/m";  // it approaches the force it accepts
+  }
+  HumanHandSettings bad = pull_up_settings();
+  bad.model = HandModel::kEasing;
+  bad.max_push = -1.0;
+  EXPECT_NE(bad.validate().find("max_push"), std::string::npos);
 }
 
 TEST(HumanHand, EasingSettingsAreChecked) {

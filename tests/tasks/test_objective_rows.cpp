@@ -123,7 +123,7 @@ TEST(TargetTask, RequestedSpeedIsCappedAndTargetChangesAreFiltered) {
   context.X_Wd_prev = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_t = Eigen::Isometry3d::Identity();
   X_t.translation() << 2.0, 0.0, 0.0;
-  TargetTaskSettings settings;  // defaults: 0.5 m/s cap, 0.2 s smoothing
+  TargetTaskSettings settings;  // defaults: 0.5 m/s cap, 0.2 s smoothing, one stage
   TargetTask task(X_t, settings);
   RowBuffers rows(task, layout);
   rows.write(task, context);
@@ -144,6 +144,44 @@ TEST(TargetTask, RequestedSpeedIsCappedAndTargetChangesAreFiltered) {
     previous = y;
   }
   EXPECT_NEAR(previous / 0.3, 1.0 - std::exp(-1.0), 2e-3);
+}
+
+// Issue 12.6: with two stages the requested ẋ_d does not step its acceleration at a target change.
+// One stage moves the filtered target by Δt/T of the step in the first tick, so the requested
+// velocity K_t (x_t − x_d) changes by K_t · 0.3 m · Δt/T = 6 mm/s at once; two stages of T/2 move
+// it by (2Δt/T)² of the step, and after T it has covered 1 − 3e⁻² (critically damped).
+TEST(TargetTask, TwoStageSmoothingStartsATargetChangeWithoutAVelocityStep) {
+  std::mt19937 rng(22);
+  const VariableLayout layout{Layout::kAugmented, 7, 6};
+  TickContext context = random_context(rng, layout, testing::panda_limits());
+  context.X_Wd_prev = Eigen::Isometry3d::Identity();
+  const auto first_changes = [&](int stages) {
+    TargetTaskSettings settings;
+    settings.smoothing_stages = stages;
+    settings.max_linear_speed = kInf;
+    TargetTask task(Eigen::Isometry3d::Identity(), settings);
+    RowBuffers rows(task, layout);
+    Eigen::Isometry3d X_new = Eigen::Isometry3d::Identity();
+    X_new.translation() << 0.0, 0.3, 0.0;
+    task.set_target(X_new);
+    std::vector<double> v{0.0};  // the requested y speed before the change
+    const int ticks = static_cast<int>(std::round(settings.smoothing_time / context.dt));
+    for (int k = 0; k < ticks; ++k) {
+      task.advance(context);
+      rows.write(task, context);
+      v.push_back(rows.b(1) / context.dt);
+    }
+    return std::make_pair(v, task.filtered_target().translation().y() / 0.3);
+  };
+  const auto [one, one_covered] = first_changes(1);
+  const auto [two, two_covered] = first_changes(2);
+  const double f = context.dt / 0.2;                            // Δt / T
+  EXPECT_NEAR(one[1] - one[0], 4.0 * 0.3 * f, 1e-9);            // the step
+  EXPECT_NEAR(two[1] - two[0], 4.0 * 0.3 * 4.0 * f * f, 1e-9);  // K_t · 0.3 · (2Δt/T)²
+  EXPECT_LT(two[1] - two[0], 0.05 * (one[1] - one[0]));
+  for (std::size_t k = 2; k < two.size(); ++k) EXPECT_GT(two[k], two[k - 1]);
+  EXPECT_NEAR(two_covered, 1.0 - 3.0 * std::exp(-2.0), 5e-3);
+  EXPECT_NEAR(one_covered, 1.0 - std::exp(-1.0), 2e-3);
 }
 
 TEST(PostureTask, RowsAreEquationThirteenWithGain) {

@@ -21,7 +21,8 @@ struct ControllerSection {
   Eigen::VectorXd K_qp, K_qd;  ///< empty: the robot folder's gains (robot.yaml)
   double clik_gain = 10.0;     ///< K_p of (10), 1/s, every row
   /// The target task; max_lead 1 mm unless the file says otherwise (docs/scenarios.md).
-  tasks::TargetTaskSettings target{.max_lead = 0.001};
+  /// The scenarios' target changes go through the critically damped filter (smoothing_stages 2).
+  tasks::TargetTaskSettings target{.smoothing_stages = 2, .max_lead = 0.001};
   double posture_gain = 2.0;         ///< gain of (13), 1/s; 0 leaves the posture task out
   double regularisation = 1e-3;      ///< ρ of (11)
   double yield_gain = 5.0;           ///< K_y of the yield task (free behaviour); 0 leaves it out

@@ -28,7 +28,8 @@ enum class HandModel {
   /// between hand and tool pulls as hard as the lag asks (up to force_limit).
   kSpring,
   /// A person who eases off: the hand advances along its path only as fast as the tool keeps up
-  /// (rate 1 − lag / max_lag, clamped to [0, 1]: at a lag of max_lag the person waits), and once
+  /// (rate 1 − lag / max_lag, clamped to [0, 1]: at a lag of max_lag the person waits; max_lag is
+  /// max_push / stiffness when max_push is given), and once
   /// the path is done the hand's set point follows the tool with time constant relax_time (the
   /// person stops pushing once the tool is there).
   kEasing,
@@ -54,6 +55,10 @@ struct HumanHandSettings {
   HandModel model = HandModel::kSpring;
   /// kEasing: the lag (m, set point to tool) at which the person stops advancing along the path.
   double max_lag = 0.05;
+  /// kEasing: when > 0 (N), the person waits at the lag max_push / stiffness instead: they push
+  /// with at most this much force whatever their arm's stiffness (with max_lag alone a softer arm
+  /// waited at k · max_lag, below what makes the robot yield, and a stiffer one pushed harder).
+  double max_push = 0.0;
   /// kEasing: after the path's last waypoint, the set point follows the tool with this time
   /// constant (s; infinity: the person keeps holding the last waypoint).
   double relax_time = 1.0;

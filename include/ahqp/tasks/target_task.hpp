@@ -14,6 +14,12 @@ struct TargetTaskSettings {
   /// Time constant (s) of the first-order filter through which a changed target reaches the rows,
   /// so that set_target() never makes the requested ẋ_d jump; 0 applies a new target at once.
   double smoothing_time = 0.2;
+  /// 1 (default): that filter is first order, so at a target change the filtered target's velocity
+  /// steps and the requested ẋ_d's acceleration with it (box-filling: ẋ_d's second difference
+  /// 0.6–2.3 mm/s, q̇_d's on the jerk limit at its target changes). 2: two first-order stages of
+  /// smoothing_time / 2 each (critically damped, the same mean delay): the filtered target starts
+  /// with zero velocity, and the requested ẋ_d changes without a step of its acceleration.
+  int smoothing_stages = 1;
   /// m: largest lead of x_d over the tool x_a (linear part) that the task still increases.
   /// Blocked by a contact or a person, x_d then stops within max_lead of the tool instead of
   /// running on to the target, so the CLIK (10) does not wind q_d up at K_p ‖x_d − x_a‖ while the
@@ -58,6 +64,7 @@ class TargetTask final : public Task {
  private:
   Eigen::Isometry3d X_Wt_;
   Eigen::Isometry3d X_Wt_filtered_;
+  Eigen::Isometry3d X_Wt_stage_;  // the first stage's output (smoothing_stages = 2)
   TargetTaskSettings settings_;
 };
 
