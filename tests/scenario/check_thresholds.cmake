@@ -92,11 +92,13 @@ endif()
 # a tick and q̇_d's second difference sits on the jerk limit, q⃛_max Δt² = 5e-3 rad/s): at most
 # 1 mm/s and half the smallest joint's jerk step (3750 rad/s³ · Δt² / 2). Not with measurement
 # noise, whose own tick-to-tick change is of that size.
-# SKIP_SWITCH_JUMP: not met yet on the iiwa 14 (reach-interrupted: 1.1 mm/s and 3.7e-3 rad/s against
-# its own jerk step of 2.1e-3; issue 12.6 is open for it).
-if(NOT DEFINED NOISE_Q AND NOT SKIP_SWITCH_JUMP)
+if(NOT DEFINED NOISE_Q)
   expect(switch_xdot_d_jump_mps LE 0.001)
   expect(switch_dq_d_jump_radps LE 0.001875)
+  # and at every target change (box-filling with the first-order target filter: 2.3 mm/s and
+  # q̇_d on the jerk limit; the scenarios' default is now the two-stage filter).
+  expect(target_xdot_d_jump_mps LE 0.001)
+  expect(target_dq_d_jump_radps LE 0.001875)
 endif()
 # Issue 11.2: noise must not walk the null space while the pose is held.
 if(DEFINED NOISE_Q OR NAME STREQUAL "hold")
