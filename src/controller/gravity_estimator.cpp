@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace ahqp::controller {
 namespace {
@@ -81,7 +80,6 @@ GravityEstimator::GravityEstimator(const robot::RobotModel& model,
   dY_ = Eigen::MatrixXd::Zero(n, N);
   dYP_ = Eigen::MatrixXd::Zero(n, N);
   change_ = Eigen::VectorXd::Zero(n);
-  since_transient_ = std::numeric_limits<double>::infinity();
 }
 
 void GravityEstimator::clear_delay_line() {
@@ -103,7 +101,6 @@ void GravityEstimator::reset(const robot::RobotData& data,
   anchored_ = true;
   window_left_ = settings_.identify_time;
   clear_delay_line();
-  since_transient_ = std::numeric_limits<double>::infinity();
   transients_ = 0;
 }
 
@@ -228,7 +225,6 @@ const Eigen::VectorXd& GravityEstimator::update(
     if (delay_ == 0) {
       if (!window && weight > 0.0) learn(Y_, z_, weight, 0.0);
     } else {
-      since_transient_ += dt;
       hold_left_ = std::max(0.0, hold_left_ - dt);
       const int N = 4 * n_;
       if (filled_ == delay_ && !window) {
@@ -237,7 +233,6 @@ const Eigen::VectorXd& GravityEstimator::update(
         const auto z_old = line_z_.col(head_);
         if (transient(Y_old, z_old)) {
           ++transients_;
-          since_transient_ = 0.0;
           hold_left_ = settings_.freeze_time;
           line_w_.setZero();
         } else if (hold_left_ <= 0.0 && line_w_(head_) > 0.0) {

@@ -147,16 +147,7 @@ class LogDrain {
     drain();
     const auto kept = static_cast<std::size_t>((rows_ + stride_ - 1) / stride_);
     if (kept < result_.log.samples.size()) result_.log.samples.resize(kept);
-    result_.ticks_run = rows_;
-    result_.limit_report = checker_.finish();
-    result_.recovery_report = recovery_.finish();
-    if (writer_) {
-      try {
-        writer_->close();
-      } catch (const std::exception& e) {
-        result_.log_error = e.what();
-      }
-    }
+    scenario::finish_run(result_, rows_, checker_, recovery_, writer_);
   }
   long rows() const { return rows_; }
 

@@ -135,6 +135,21 @@ Eigen::Matrix<double, 7, 1> pose_row(const Eigen::Isometry3d& X, Eigen::Vector4d
   return row;
 }
 
+void finish_run(RunResult& result, long ticks_run, analysis::LimitChecker& checker,
+                const analysis::RecoveryTracker& recovery,
+                std::optional<analysis::RunLogWriter>& writer) {
+  result.ticks_run = ticks_run;
+  result.limit_report = checker.finish();
+  result.recovery_report = recovery.finish();
+  if (writer) {
+    try {
+      writer->close();
+    } catch (const std::exception& e) {
+      result.log_error = e.what();
+    }
+  }
+}
+
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
   result.seed = options.seed.value_or(scenario.seed);
@@ -458,17 +473,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   // Shorter after a plant fault or a stop.
   if (record)
     result.log.samples.resize(static_cast<std::size_t>((ticks_run + stride - 1) / stride));
-  result.ticks_run = ticks_run;
   if (hand) result.hand_path_end_t = hand->path_end_time();
-  result.limit_report = checker.finish();
-  result.recovery_report = recovery.finish();
-  if (writer) {
-    try {
-      writer->close();
-    } catch (const std::exception& e) {
-      result.log_error = e.what();
-    }
-  }
+  finish_run(result, ticks_run, checker, recovery, writer);
   for (std::size_t i = 0; i < result.target_events.size(); ++i) {
     const RunResult::AppliedEvent& e = result.target_events[i];
     const std::string name = "target_events[" + std::to_string(i) + "]";

@@ -72,14 +72,10 @@ void TargetTask::write(const TickContext& context, TaskRows& rows) const {
     // beyond max_lead. Continuous in the lead: an on/off removal of the component at max_lead
     // made ẋ_d chatter on the jerk limit while a person held the tool (issue 12.6).
     const Eigen::Vector3d away = lead / distance;
-    double tool_along = 0.0;  // J_v q̇ · away, written out: no temporary
-    if (context.J.rows() >= 3 && context.J.cols() == context.dq.size()) {
-      for (Eigen::Index j = 0; j < context.dq.size(); ++j) {
-        tool_along +=
-            (context.J(0, j) * away.x() + context.J(1, j) * away.y() + context.J(2, j) * away.z()) *
-            context.dq(j);
-      }
-    }
+    // The tool's own speed along the lead, J_v q̇ · away (a fixed-size 3-vector: no allocation).
+    const double tool_along = context.J.rows() >= 3 && context.J.cols() == context.dq.size()
+                                  ? away.dot(context.J.topRows<3>() * context.dq)
+                                  : 0.0;
     const double margin = (settings_.max_lead - distance) * (settings_.max_lead + distance);
     const double allowed =
         std::max(0.0, tool_along + margin / (2.0 * settings_.lead_time * distance));

@@ -91,7 +91,7 @@ void expect_recovered(const nlohmann::ordered_json& m, const scenario::RunResult
 }
 
 TEST(ScenarioSafety, HardSidewaysPushIsBrakedToRest) {
-  for (const std::string& push :
+  for (const std::string push :
        {"{t: 1.0, duration: 0.15, direction: [0, -1, 0], magnitude: 200.0}",
         "{t: 1.0, duration: 0.12, direction: [0.5, 0.5, -0.7], magnitude: 280.0, profile: "
         "rectangle}"}) {
@@ -110,7 +110,7 @@ TEST(ScenarioSafety, HardPushWithAWrongGravityModelComesToRest) {
   // Link masses x0.5 and x1.5 against the controller's model: the braking mode's damping alone
   // let the arm sink at Δg / K_brake (joint 4 at 0.17 rad/s for the 3 s after a 250 N push), so
   // it never came to rest and the mode never ended. The catch holds it where it slowed.
-  for (const std::string& scale : {"0.5", "1.5"}) {
+  for (const std::string scale : {"0.5", "1.5"}) {
     Edited e("disturbance.yaml", "hard_push_masses");
     const std::size_t from = e.text.find("\ndisturbances:");
     ASSERT_NE(from, std::string::npos);
@@ -144,7 +144,7 @@ TEST(ScenarioSafety, HardHandInTheLiftIsBrakedToRest) {
 TEST(ScenarioSafety, EveryStackHoldsEveryLimit) {
   // m = 3 with the full joint limits (main gave q̈_d = 20.0004 > 20 on joint 7 at tick 4), and the
   // full limits with m = 6 (jerk 6e-9 beyond its limit at a switch).
-  for (const std::string& edit :
+  for (const std::string edit :
        {"  joint_limits_scale: 1.0\n  m: 3", "  m: 3", "  joint_limits_scale: 1.0",
         "  joint_limits_scale: 0.3\n  m: 3"}) {
     Edited e("lift.yaml", "every_stack");

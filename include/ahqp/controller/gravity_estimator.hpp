@@ -95,8 +95,7 @@ class GravityEstimator {
   /// Starts (or extends) an identification window of `duration` s (default identify_time).
   void identify(double duration = -1.0);
   bool identifying() const { return window_left_ > 0.0; }
-  /// Seconds since the last transient (infinite before the first one); transients() counts them.
-  double since_transient() const { return since_transient_; }
+  /// Transients seen since reset() (the gate's holds).
   long transients() const { return transients_; }
 
   /// One tick at the data's last update (q, q̇): the observer with the torque applied over the
@@ -156,7 +155,6 @@ class GravityEstimator {
   Eigen::MatrixXd line_Y_, line_z_, line_nu_, dY_, dYP_;
   Eigen::VectorXd line_w_, change_, nu_, persisted_;
   double hold_left_ = 0.0;
-  double since_transient_ = 0.0;
   long transients_ = 0;
 };
 

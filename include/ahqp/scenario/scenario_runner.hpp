@@ -138,9 +138,6 @@ struct RunResult {
   double hand_path_end_t = -1.0;
 };
 
-/// Runs the scenario for its duration. Throws std::runtime_error (naming the file) when the model,
-/// the scene or the settings cannot be set up; a plant fault during the run ends it early and is
-/// reported in RunResult::failure.
 /// The pose a target event asks for: its position, and its orientation or else `current`'s.
 Eigen::Isometry3d target_pose(const TargetEvent& event, const Eigen::Isometry3d& current);
 
@@ -149,6 +146,16 @@ Eigen::Isometry3d target_pose(const TargetEvent& event, const Eigen::Isometry3d&
 /// (w ≈ 0, e.g. a tool pointing down) does not flip sign from row to row. No allocation.
 Eigen::Matrix<double, 7, 1> pose_row(const Eigen::Isometry3d& X, Eigen::Vector4d& previous);
 
+/// The end of a run, simulated or through libfranka: the ticks run, the limit and recovery reports
+/// of every tick, and the streamed log file closed (a failure to finish writing it goes to
+/// RunResult::log_error, which makes the run's outputs incomplete).
+void finish_run(RunResult& result, long ticks_run, analysis::LimitChecker& checker,
+                const analysis::RecoveryTracker& recovery,
+                std::optional<analysis::RunLogWriter>& writer);
+
+/// Runs the scenario for its duration. Throws std::runtime_error (naming the file) when the model,
+/// the scene or the settings cannot be set up; a plant fault during the run ends it early and is
+/// reported in RunResult::failure.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
 
 }  // namespace ahqp::scenario
